@@ -1,0 +1,113 @@
+//! The `buckle` command line: argument parsing and one function per subcommand.
+//! `main.rs` only calls [`main`]; every error ends here as one line on stderr and an exit code.
+
+mod clean;
+mod dag;
+mod plan;
+pub mod project;
+mod run;
+mod verify;
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::error::Result;
+
+/// Regenerate "Quantifying gliding forces of filamentous cyanobacteria by self-buckling".
+#[derive(Debug, Parser)]
+#[command(name = "buckle", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Options shared by the commands that build the workflow graph.
+#[derive(Debug, Args, Clone)]
+pub struct Common {
+    /// The workflow file; its folder is the project root (data/, reports/, .buckle/).
+    #[arg(long, default_value = "workflow.yaml", global = true)]
+    pub workflow: PathBuf,
+    /// Cache directory (default: <root>/.buckle/cache).
+    #[arg(long, global = true)]
+    pub cache_dir: Option<PathBuf>,
+    /// Override a parameter: STEP.PARAM=VALUE (VALUE read as YAML). Repeatable.
+    #[arg(long = "set", value_name = "STEP.PARAM=VALUE", global = true)]
+    pub sets: Vec<String>,
+    /// Recompute a step (or instance) even if cached. Repeatable.
+    #[arg(long = "force", value_name = "STEP", global = true)]
+    pub forces: Vec<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    pub jobs: Option<usize>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run what the targets need (all if none); write reports/results.json.
+    Run {
+        /// Step ids, instances (`step/species`) or panel ids (`fig3b`).
+        targets: Vec<String>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Show each needed step's state (fresh, stale, missing) without running.
+    Plan {
+        targets: Vec<String>,
+        /// One JSON array: [{"id","state","reason"}].
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Print the instance graph.
+    Dag {
+        #[arg(long, value_enum, default_value = "dot")]
+        format: dag::Format,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Recompute (or reuse) everything and compare results.json with the committed reference.
+    Verify {
+        /// Rewrite the reference values from this run, keeping its tolerances.
+        #[arg(long)]
+        bless: bool,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Remove the cache.
+    Clean {
+        #[command(flatten)]
+        common: Common,
+    },
+}
+
+/// Parse `args`, run the command, print any error; returns the process exit code.
+pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match dispatch(cli.command) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("buckle: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn dispatch(command: Command) -> Result<i32> {
+    match command {
+        Command::Run { targets, common } => run::run(&common, &targets),
+        Command::Plan { targets, json, common } => plan::plan(&common, &targets, json),
+        Command::Dag { format, common } => dag::dag(&common, format),
+        Command::Verify { bless, common } => verify::verify(&common, bless),
+        Command::Clean { common } => clean::clean(&common),
+    }
+}

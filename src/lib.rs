@@ -1,0 +1,18 @@
+//! buckle — a workflow engine for reproducible research, and the paper it was built to
+//! reproduce: Kurjahn et al., "Quantifying gliding forces of filamentous cyanobacteria by
+//! self-buckling".
+//!
+//! Rooms by concern: [`workflow`] (spec, graph, cache, scheduler), `dataset`, `theory`,
+//! `stats`, `analysis`, `simulate`, `figures`, `report`, and [`cli`], which wires them to the
+//! `buckle` command.
+
+pub mod cli;
+pub mod error;
+pub mod pipeline;
+pub mod workflow;
+
+pub use error::{Error, ErrorKind, Result};
+
+/// Every allocation is counted per thread so the run record can show each step's peak memory.
+#[global_allocator]
+static ALLOCATOR: workflow::memory::TrackingAllocator = workflow::memory::TrackingAllocator;

@@ -1,0 +1,30 @@
+//! What a step produced: a JSON record, result entries, notes, and Parquet tables.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// A table artifact. Polars gives us Parquet with a stable layout for the large arrays
+/// (profile libraries, simulated trajectories) that would bloat JSON.
+pub type Table = polars::prelude::DataFrame;
+
+/// A step's result as the engine holds it in memory and in the cache.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Artifact {
+    /// The kind that produced it: dependants check it before decoding the record.
+    pub kind: String,
+    pub record: Value,
+    pub results: BTreeMap<String, Value>,
+    pub tables: BTreeMap<String, Table>,
+    pub notes: Vec<String>,
+}
+
+/// The JSON part of an artifact, as written to `record.json`.
+#[derive(Serialize, Deserialize)]
+pub(crate) struct RecordFile {
+    pub kind: String,
+    pub record: Value,
+    pub results: BTreeMap<String, Value>,
+    pub notes: Vec<String>,
+}

@@ -1,0 +1,243 @@
+//! The content-addressed artifact store under `.buckle/cache/`.
+//!
+//! Layout:
+//! ```text
+//! entries/<key>/record.json       the artifact's JSON (record, results, notes)
+//! entries/<key>/<table>.parquet   its tables
+//! entries/<key>/MANIFEST.json     BLAKE3 of every file above; written last
+//! state/<instance>.json           key parts of the instance's latest entry (for `plan`)
+//! tmp/                            entries being written
+//! LOCK                            held by the running `buckle`
+//! ```
+//! An entry is written into `tmp/`, every file fsynced, then the directory is renamed into
+//! `entries/` — a rename is atomic, so a reader sees a whole entry or none, and a killed run
+//! leaves only a `tmp/` directory, which the next run removes. Every load verifies the
+//! checksums; a mismatch is reported and the entry discarded, never served.
+
+use std::collections::BTreeMap;
+use std::fs::{self, File};
+use std::io::{Cursor, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use polars::prelude::{ParquetReader, ParquetWriter, SerReader};
+use serde::{Deserialize, Serialize};
+
+use super::artifact::{Artifact, RecordFile};
+use super::key::{KeyParts, hash_hex};
+use crate::error::{Error, Result};
+
+#[derive(Serialize, Deserialize)]
+struct Manifest {
+    key: String,
+    instance: String,
+    files: BTreeMap<String, String>,
+}
+
+/// Why a cache entry could not be served.
+#[derive(Debug)]
+pub enum LoadError {
+    Missing,
+    Corrupt(String),
+}
+
+/// A handle on the cache directory.
+#[derive(Debug, Clone)]
+pub struct Cache {
+    root: PathBuf,
+}
+
+/// Held for the duration of a run; dropping it releases the lock.
+pub struct CacheLock {
+    _file: File,
+}
+
+static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Write `bytes` to `path` and force them to disk.
+fn write_synced(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut f = File::create(path)?;
+    f.write_all(bytes)?;
+    f.sync_all()?;
+    Ok(())
+}
+
+fn sync_dir(path: &Path) {
+    // Directory fsync makes the rename durable; not all filesystems allow it, hence no error.
+    if let Ok(d) = File::open(path) {
+        let _ = d.sync_all();
+    }
+}
+
+fn escape_instance(instance: &str) -> String {
+    instance.replace('/', "__")
+}
+
+impl Cache {
+    pub fn open(root: impl Into<PathBuf>) -> Result<Cache> {
+        let root = root.into();
+        for sub in ["entries", "state", "tmp"] {
+            fs::create_dir_all(root.join(sub))
+                .map_err(|e| Error::failed(format!("cannot create cache {}: {e}", root.display())))?;
+        }
+        Ok(Cache { root })
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Take the run lock. A second `buckle` waits for the first, saying so once.
+    pub fn lock(&self) -> Result<CacheLock> {
+        let path = self.root.join("LOCK");
+        let file = File::options().create(true).truncate(false).write(true).open(&path)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                eprintln!("buckle: another run holds {}; waiting for it to finish", path.display());
+                file.lock()?;
+            }
+            Err(fs::TryLockError::Error(e)) => return Err(e.into()),
+        }
+        // With the lock held, whatever is in tmp/ belongs to a run that died.
+        if let Ok(rd) = fs::read_dir(self.root.join("tmp")) {
+            for e in rd.flatten() {
+                let _ = fs::remove_dir_all(e.path());
+            }
+        }
+        Ok(CacheLock { _file: file })
+    }
+
+    fn entry_dir(&self, key: &str) -> PathBuf {
+        self.root.join("entries").join(key)
+    }
+
+    /// Whether a complete entry exists (its manifest is written last).
+    pub fn contains(&self, key: &str) -> bool {
+        self.entry_dir(key).join("MANIFEST.json").is_file()
+    }
+
+    /// Load and verify an entry.
+    pub fn load(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
+        let dir = self.entry_dir(key);
+        let manifest_bytes = fs::read(dir.join("MANIFEST.json")).map_err(|_| LoadError::Missing)?;
+        let manifest: Manifest = serde_json::from_slice(&manifest_bytes)
+            .map_err(|e| LoadError::Corrupt(format!("manifest unreadable: {e}")))?;
+        if manifest.key != key {
+            return Err(LoadError::Corrupt("manifest names another key".into()));
+        }
+        let mut bytes_of = BTreeMap::new();
+        for (name, want) in &manifest.files {
+            let bytes = fs::read(dir.join(name)).map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
+            if &hash_hex(&bytes) != want {
+                return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
+            }
+            bytes_of.insert(name.clone(), bytes);
+        }
+        let record: RecordFile = bytes_of
+            .get("record.json")
+            .ok_or_else(|| LoadError::Corrupt("record.json missing".into()))
+            .and_then(|b| serde_json::from_slice(b).map_err(|e| LoadError::Corrupt(format!("record.json: {e}"))))?;
+        let mut tables = BTreeMap::new();
+        for (name, bytes) in bytes_of {
+            if let Some(table) = name.strip_suffix(".parquet") {
+                let df = ParquetReader::new(Cursor::new(bytes))
+                    .finish()
+                    .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
+                tables.insert(table.to_string(), df);
+            }
+        }
+        Ok(Artifact { kind: record.kind, record: record.record, results: record.results, tables, notes: record.notes })
+    }
+
+    /// Move a bad entry out of the way so it is never served again.
+    pub fn discard(&self, key: &str) {
+        let _ = fs::remove_dir_all(self.entry_dir(key));
+    }
+
+    /// Store an artifact under `key`, atomically.
+    pub fn store(&self, key: &str, instance: &str, artifact: &Artifact) -> Result<()> {
+        if self.contains(key) {
+            return Ok(());
+        }
+        let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = self.root.join("tmp").join(format!("{key}-{}-{n}", std::process::id()));
+        fs::create_dir_all(&tmp)?;
+        let mut files = BTreeMap::new();
+        let record = RecordFile {
+            kind: artifact.kind.clone(),
+            record: artifact.record.clone(),
+            results: artifact.results.clone(),
+            notes: artifact.notes.clone(),
+        };
+        let record_bytes = serde_json::to_vec(&record).map_err(|e| Error::failed(e.to_string()))?;
+        write_synced(&tmp.join("record.json"), &record_bytes)?;
+        files.insert("record.json".to_string(), hash_hex(&record_bytes));
+        for (name, df) in &artifact.tables {
+            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                return Err(Error::failed(format!("{instance}: table name '{name}' is not [A-Za-z0-9_]+")));
+            }
+            let mut buf = Vec::new();
+            ParquetWriter::new(&mut buf)
+                .finish(&mut df.clone())
+                .map_err(|e| Error::failed(format!("{instance}: writing table {name}: {e}")))?;
+            let file = format!("{name}.parquet");
+            write_synced(&tmp.join(&file), &buf)?;
+            files.insert(file, hash_hex(&buf));
+        }
+        fault_injection_pause();
+        let manifest = Manifest { key: key.to_string(), instance: instance.to_string(), files };
+        let manifest_bytes = serde_json::to_vec_pretty(&manifest).map_err(|e| Error::failed(e.to_string()))?;
+        write_synced(&tmp.join("MANIFEST.json"), &manifest_bytes)?;
+        sync_dir(&tmp);
+        let dest = self.entry_dir(key);
+        if dest.exists() {
+            // A leftover without manifest (or a corrupt one we discard now): replace it.
+            fs::remove_dir_all(&dest)?;
+        }
+        fs::rename(&tmp, &dest)?;
+        sync_dir(&self.root.join("entries"));
+        Ok(())
+    }
+
+    /// Key parts of the instance's latest successful run.
+    pub fn pointer(&self, instance: &str) -> Option<KeyParts> {
+        let bytes = fs::read(self.root.join("state").join(format!("{}.json", escape_instance(instance)))).ok()?;
+        serde_json::from_slice(&bytes).ok()
+    }
+
+    pub fn set_pointer(&self, instance: &str, parts: &KeyParts) -> Result<()> {
+        let dir = self.root.join("state");
+        let bytes = serde_json::to_vec_pretty(parts).map_err(|e| Error::failed(e.to_string()))?;
+        atomic_write(&dir.join(format!("{}.json", escape_instance(instance))), &bytes)
+    }
+
+    /// Remove everything.
+    pub fn clean(&self) -> Result<()> {
+        if self.root.exists() {
+            fs::remove_dir_all(&self.root)?;
+        }
+        Ok(())
+    }
+}
+
+/// Test-only fault injection: `BUCKLE_FAULT_PAUSE_MS` stalls a cache write after the data
+/// files and before the manifest, so a test can SIGKILL the process mid-write.
+fn fault_injection_pause() {
+    if let Some(ms) = std::env::var("BUCKLE_FAULT_PAUSE_MS").ok().and_then(|v| v.parse::<u64>().ok()) {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
+}
+
+/// Write a file by temp + fsync + rename, so readers never see a partial file.
+pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    fs::create_dir_all(dir)?;
+    let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+    let name = path.file_name().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
+    write_synced(&tmp, bytes)?;
+    fs::rename(&tmp, path)?;
+    sync_dir(dir);
+    Ok(())
+}

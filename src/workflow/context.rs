@@ -1,0 +1,129 @@
+//! What a running step may see: its parameters' instance, its inputs, its seed, its data.
+//!
+//! Access is narrow on purpose: a step reads only the data files it declared (they are in its
+//! cache key) and only the upstream artifacts it `needs`.
+
+use std::any::Any;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::artifact::Artifact;
+use super::kind::StepKind;
+use crate::error::{Error, Result};
+
+/// The run-time view of one step instance.
+pub struct StepContext {
+    pub instance: String,
+    pub species: Option<String>,
+    pub seed: [u8; 32],
+    pub data_dir: PathBuf,
+    pub(crate) reads: Vec<String>,
+    pub(crate) inputs: BTreeMap<String, Arc<Artifact>>,
+    pub(crate) env: Arc<dyn Any + Send + Sync>,
+}
+
+impl StepContext {
+    /// A test-friendly constructor: no inputs, the given environment.
+    pub fn standalone(instance: &str, species: Option<&str>, env: Arc<dyn Any + Send + Sync>) -> Self {
+        StepContext {
+            instance: instance.to_string(),
+            species: species.map(str::to_string),
+            seed: super::seed::step_seed(0, instance),
+            data_dir: PathBuf::from("data"),
+            reads: vec![],
+            inputs: BTreeMap::new(),
+            env,
+        }
+    }
+
+    /// This step's reproducible random stream (ChaCha8 seeded from workflow seed and id).
+    pub fn rng(&self) -> ChaCha8Rng {
+        ChaCha8Rng::from_seed(self.seed)
+    }
+
+    /// The species this instance fans out over; an error for a step that is not `per: species`.
+    pub fn species(&self) -> Result<&str> {
+        self.species
+            .as_deref()
+            .ok_or_else(|| Error::failed(format!("{} is not a per-species step", self.instance)))
+    }
+
+    /// The application's environment (the validated dataset), by type.
+    pub fn env<T: 'static>(&self) -> Result<&T> {
+        self.env
+            .downcast_ref::<T>()
+            .ok_or_else(|| Error::failed(format!("{}: environment has the wrong type", self.instance)))
+    }
+
+    /// Path of a data file this step declared in `reads`.
+    pub fn data_path(&self, rel: &str) -> Result<PathBuf> {
+        if !self.reads.iter().any(|r| r == rel) {
+            return Err(Error::failed(format!(
+                "{} reads {rel} without declaring it (its cache key would miss the file)",
+                self.instance
+            )));
+        }
+        Ok(self.data_dir.join(rel))
+    }
+
+    /// Whether a declared data file is one the step may use.
+    pub fn declared(&self, rel: &str) -> bool {
+        self.reads.iter().any(|r| r == rel)
+    }
+
+    fn find(&self, step: &str) -> Option<(&String, &Arc<Artifact>)> {
+        if let Some(kv) = self.inputs.get_key_value(step) {
+            return Some(kv);
+        }
+        let sp = self.species.as_deref()?;
+        self.inputs.get_key_value(&format!("{step}/{sp}"))
+    }
+
+    /// The raw artifact of an input (for its tables).
+    pub fn input_artifact(&self, step: &str) -> Result<&Artifact> {
+        self.find(step)
+            .map(|(_, a)| a.as_ref())
+            .ok_or_else(|| Error::failed(format!("{}: no input '{step}' (add it to needs)", self.instance)))
+    }
+
+    /// The typed record of the input `step` (or `step/<my species>`), produced by kind `K`.
+    pub fn input<K: StepKind>(&self, step: &str) -> Result<K::Output> {
+        let (id, a) = self
+            .find(step)
+            .ok_or_else(|| Error::failed(format!("{}: no input '{step}' (add it to needs)", self.instance)))?;
+        decode::<K>(id, a)
+    }
+
+    /// All fanned-out inputs `step/<species>`, in species order of the manifest.
+    pub fn inputs<K: StepKind>(&self, step: &str) -> Result<Vec<(String, K::Output)>> {
+        let prefix = format!("{step}/");
+        let mut out = Vec::new();
+        for (id, a) in &self.inputs {
+            if let Some(sp) = id.strip_prefix(&prefix) {
+                out.push((sp.to_string(), decode::<K>(id, a)?));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Path-free root for a step's scratch use; steps should not write files themselves.
+    pub fn data_dir(&self) -> &Path {
+        &self.data_dir
+    }
+}
+
+fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
+    if a.kind != K::NAME {
+        return Err(Error::failed(format!(
+            "input {id} was produced by kind '{}', expected '{}'",
+            a.kind,
+            K::NAME
+        )));
+    }
+    serde_json::from_value(a.record.clone())
+        .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
+}

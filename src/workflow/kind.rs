@@ -1,0 +1,169 @@
+//! Step kinds: the Rust types that a `kind:` in workflow.yaml names.
+//!
+//! A kind is a small trait, in the spirit of argmin's `CostFunction`: it separates *what* a step
+//! computes (its typed parameters, the data files it reads, its typed output) from *how* the
+//! engine schedules, caches and seeds it. The engine only sees the object-safe [`DynKind`],
+//! which [`Registry::register`] derives from a [`StepKind`].
+//!
+//! ```
+//! use buckle::workflow::{StepKind, StepContext, StepOutput, Registry};
+//! use serde::{Deserialize, Serialize};
+//!
+//! /// Doubles a number: the smallest possible step.
+//! struct Double;
+//! #[derive(Serialize, Deserialize)]
+//! #[serde(deny_unknown_fields)]
+//! struct DoubleParams { x: f64 }
+//! impl StepKind for Double {
+//!     type Params = DoubleParams;
+//!     type Output = f64;
+//!     const NAME: &'static str = "double";
+//!     const VERSION: u32 = 1;
+//!     fn run(p: &DoubleParams, _ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
+//!         Ok(StepOutput::new(2.0 * p.x))
+//!     }
+//! }
+//! let mut registry = Registry::default();
+//! registry.register::<Double>();
+//! assert!(registry.get("double").is_some());
+//! ```
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+
+use super::artifact::{Artifact, Table};
+use super::context::StepContext;
+use crate::error::{Error, Result};
+
+/// What a step returns: its typed record plus optional tables, result keys and notes.
+pub struct StepOutput<T> {
+    pub record: T,
+    /// Entries for `results.json`, dotted keys (`species.x.critical_length_um.median`).
+    pub results: BTreeMap<String, Value>,
+    /// Large numeric tables, stored as Parquet.
+    pub tables: BTreeMap<String, Table>,
+    /// Remarks for the report (skipped species, warnings of a fit).
+    pub notes: Vec<String>,
+}
+
+impl<T> StepOutput<T> {
+    pub fn new(record: T) -> Self {
+        StepOutput { record, results: BTreeMap::new(), tables: BTreeMap::new(), notes: vec![] }
+    }
+    /// Add one `results.json` entry.
+    pub fn result(mut self, key: impl Into<String>, value: impl Serialize) -> Self {
+        let v = serde_json::to_value(value).unwrap_or(Value::Null);
+        self.results.insert(key.into(), v);
+        self
+    }
+    pub fn note(mut self, note: impl Into<String>) -> Self {
+        self.notes.push(note.into());
+        self
+    }
+    pub fn table(mut self, name: impl Into<String>, table: Table) -> Self {
+        self.tables.insert(name.into(), table);
+        self
+    }
+}
+
+/// A step type. Implement this; register it with [`Registry::register`].
+pub trait StepKind: Send + Sync + 'static {
+    /// Typed parameters; derive `Deserialize` with `#[serde(deny_unknown_fields)]`.
+    type Params: Serialize + DeserializeOwned + Send + Sync + 'static;
+    /// Typed output record, stored as JSON in the cache and read back by dependants.
+    type Output: Serialize + DeserializeOwned + Send + Sync + 'static;
+    /// The name used as `kind:` in workflow.yaml.
+    const NAME: &'static str;
+    /// Bump when the implementation changes its results: it is part of every cache key.
+    const VERSION: u32;
+    /// Data files (relative to the data directory) that this step reads, for the cache key.
+    /// `species` is the fan-out species, if any.
+    fn reads(_params: &Self::Params, _species: Option<&str>) -> Vec<String> {
+        Vec::new()
+    }
+    /// Compute. Everything random must come from `ctx.rng()`.
+    fn run(params: &Self::Params, ctx: &StepContext) -> Result<StepOutput<Self::Output>>;
+}
+
+/// The object-safe face of a [`StepKind`], as the engine stores it.
+pub trait DynKind: Send + Sync {
+    fn name(&self) -> &'static str;
+    fn version(&self) -> u32;
+    /// Parse params from the workflow file, keeping the YAML parser's line/column in errors.
+    fn parse_params(
+        &self,
+        d: &mut dyn erased_serde::Deserializer<'_>,
+    ) -> std::result::Result<Value, erased_serde::Error>;
+    /// Validate params given as JSON (defaults, `--set` overrides); returns the canonical form.
+    fn check_params(&self, params: &Value) -> std::result::Result<Value, String>;
+    fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String>;
+    fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact>;
+}
+
+struct Registered<K>(std::marker::PhantomData<K>);
+
+fn typed<K: StepKind>(params: &Value) -> std::result::Result<K::Params, String> {
+    serde_json::from_value(params.clone()).map_err(|e| e.to_string())
+}
+
+impl<K: StepKind> DynKind for Registered<K> {
+    fn name(&self) -> &'static str {
+        K::NAME
+    }
+    fn version(&self) -> u32 {
+        K::VERSION
+    }
+    fn parse_params(
+        &self,
+        d: &mut dyn erased_serde::Deserializer<'_>,
+    ) -> std::result::Result<Value, erased_serde::Error> {
+        let p: K::Params = erased_serde::deserialize(d)?;
+        serde_json::to_value(&p).map_err(serde::de::Error::custom)
+    }
+    fn check_params(&self, params: &Value) -> std::result::Result<Value, String> {
+        let p = typed::<K>(params)?;
+        serde_json::to_value(&p).map_err(|e| e.to_string())
+    }
+    fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String> {
+        match typed::<K>(params) {
+            Ok(p) => K::reads(&p, species),
+            Err(_) => Vec::new(),
+        }
+    }
+    fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact> {
+        let p = typed::<K>(params).map_err(|e| Error::input(format!("params: {e}")))?;
+        let out = K::run(&p, ctx)?;
+        let record = serde_json::to_value(&out.record)
+            .map_err(|e| Error::failed(format!("output not serialisable: {e}")))?;
+        Ok(Artifact {
+            kind: K::NAME.to_string(),
+            record,
+            results: out.results,
+            tables: out.tables,
+            notes: out.notes,
+        })
+    }
+}
+
+/// Step kinds by name.
+#[derive(Default, Clone)]
+pub struct Registry {
+    kinds: BTreeMap<&'static str, Arc<dyn DynKind>>,
+}
+
+impl Registry {
+    pub fn register<K: StepKind>(&mut self) -> &mut Self {
+        self.kinds.insert(K::NAME, Arc::new(Registered::<K>(std::marker::PhantomData)));
+        self
+    }
+    pub fn get(&self, name: &str) -> Option<&Arc<dyn DynKind>> {
+        self.kinds.get(name)
+    }
+    pub fn names(&self) -> Vec<&'static str> {
+        self.kinds.keys().copied().collect()
+    }
+}

@@ -1,0 +1,106 @@
+//! Planning: each instance's cache key and state, without running anything.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::cache::Cache;
+use super::graph::Graph;
+use super::key::{KeyParts, canonical_json, hash_hex};
+use super::kind::Registry;
+use super::spec::Spec;
+use crate::error::{Error, Result};
+
+/// `fresh` (cached), `stale` (inputs changed since the last run), `missing` (never run).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum State {
+    Fresh,
+    Stale,
+    Missing,
+}
+
+/// One row of `buckle plan --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanRow {
+    pub id: String,
+    pub state: State,
+    pub reason: String,
+    #[serde(skip)]
+    pub index: usize,
+    #[serde(skip)]
+    pub parts: KeyParts,
+    #[serde(skip)]
+    pub key: String,
+}
+
+/// Content hash of a data file, or `absent` (optional files may be missing).
+pub fn data_hash(data_dir: &Path, rel: &str, memo: &mut BTreeMap<String, String>) -> Result<String> {
+    if let Some(h) = memo.get(rel) {
+        return Ok(h.clone());
+    }
+    let path = data_dir.join(rel);
+    let h = match std::fs::read(&path) {
+        Ok(bytes) => hash_hex(&bytes),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "absent".to_string(),
+        Err(e) => return Err(Error::input(format!("{}: {e}", path.display()))),
+    };
+    memo.insert(rel.to_string(), h.clone());
+    Ok(h)
+}
+
+/// Keys and states for `closure` (topologically ordered instance indices).
+pub fn plan(
+    spec: &Spec,
+    graph: &Graph,
+    registry: &Registry,
+    cache: &Cache,
+    data_dir: &Path,
+    closure: &[usize],
+    forced: &BTreeSet<usize>,
+) -> Result<Vec<PlanRow>> {
+    let mut keys: BTreeMap<usize, String> = BTreeMap::new();
+    let mut memo = BTreeMap::new();
+    let mut rows = Vec::with_capacity(closure.len());
+    for &i in closure {
+        let inst = &graph.instances[i];
+        let step = &spec.steps[inst.step];
+        let kind = registry
+            .get(&step.kind)
+            .ok_or_else(|| Error::input(format!("{}: unknown kind '{}'", spec.locate(&step.id), step.kind)))?;
+        let mut data = BTreeMap::new();
+        for rel in kind.reads(&step.params, inst.species.as_deref()) {
+            let h = data_hash(data_dir, &rel, &mut memo)?;
+            data.insert(rel, h);
+        }
+        let inputs = inst
+            .needs
+            .iter()
+            .map(|&n| (graph.instances[n].id.clone(), keys.get(&n).cloned().unwrap_or_default()))
+            .collect();
+        let parts = KeyParts {
+            kind: step.kind.clone(),
+            version: kind.version(),
+            params_hash: hash_hex(canonical_json(&step.params).as_bytes()),
+            seed: spec.seed,
+            species: inst.species.clone(),
+            inputs,
+            data,
+        };
+        let key = parts.key();
+        keys.insert(i, key.clone());
+        let (state, reason) = if forced.contains(&i) {
+            (State::Stale, "forced (--force)".to_string())
+        } else if cache.contains(&key) {
+            (State::Fresh, "cached".to_string())
+        } else {
+            match cache.pointer(&inst.id) {
+                Some(old) => (State::Stale, parts.diff_reason(&old)),
+                None => (State::Missing, "never run".to_string()),
+            }
+        };
+        rows.push(PlanRow { id: inst.id.clone(), state, reason, index: i, parts, key });
+    }
+    Ok(rows)
+}
