@@ -25,13 +25,22 @@ pub struct Error {
 
 impl Error {
     pub fn input(message: impl Into<String>) -> Self {
-        Error { kind: ErrorKind::Input, message: message.into() }
+        Error {
+            kind: ErrorKind::Input,
+            message: message.into(),
+        }
     }
     pub fn failed(message: impl Into<String>) -> Self {
-        Error { kind: ErrorKind::Failed, message: message.into() }
+        Error {
+            kind: ErrorKind::Failed,
+            message: message.into(),
+        }
     }
     pub fn drift(message: impl Into<String>) -> Self {
-        Error { kind: ErrorKind::Drift, message: message.into() }
+        Error {
+            kind: ErrorKind::Drift,
+            message: message.into(),
+        }
     }
     /// The process exit code the design assigns to this error.
     pub fn exit_code(&self) -> i32 {
@@ -42,7 +51,10 @@ impl Error {
     }
     /// Prefix the message with context, keeping the kind.
     pub fn context(self, prefix: impl fmt::Display) -> Self {
-        Error { kind: self.kind, message: format!("{prefix}: {}", self.message) }
+        Error {
+            kind: self.kind,
+            message: format!("{prefix}: {}", self.message),
+        }
     }
 }
 

@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use buckle::workflow::{Engine, Outcome, Registry, Spec, State, StepContext, StepKind, StepOutput, Table};
+use buckle::workflow::{
+    Engine, Outcome, Registry, Spec, State, StepContext, StepKind, StepOutput, Table,
+};
 use polars::prelude::{Column, DataFrame};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -34,8 +36,12 @@ impl StepKind for Source {
     fn run(p: &SourceParams, ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
         let mut x = p.value;
         for rel in Self::reads(p, ctx.species.as_deref()) {
-            let text = std::fs::read_to_string(ctx.data_path(&rel)?).map_err(|e| buckle::Error::input(e.to_string()))?;
-            x += text.trim().parse::<f64>().map_err(|e| buckle::Error::input(format!("{rel}: {e}")))?;
+            let text = std::fs::read_to_string(ctx.data_path(&rel)?)
+                .map_err(|e| buckle::Error::input(e.to_string()))?;
+            x += text
+                .trim()
+                .parse::<f64>()
+                .map_err(|e| buckle::Error::input(format!("{rel}: {e}")))?;
         }
         Ok(StepOutput::new(x).result(format!("values.{}", ctx.instance.replace('/', "_")), x))
     }
@@ -68,8 +74,14 @@ impl StepKind for Sum {
         if p.noise {
             total += ctx.rng().random::<f64>();
         }
-        let mut table = DataFrame::new(3, vec![Column::new("x".into(), vec![total, 2.0 * total, 3.0 * total])])
-            .map_err(|e| buckle::Error::failed(e.to_string()))?;
+        let mut table = DataFrame::new(
+            3,
+            vec![Column::new(
+                "x".into(),
+                vec![total, 2.0 * total, 3.0 * total],
+            )],
+        )
+        .map_err(|e| buckle::Error::failed(e.to_string()))?;
         let _ = &mut table;
         Ok(StepOutput::new(total).table("triple", table as Table))
     }
@@ -151,12 +163,21 @@ impl Project {
         .expect("engine")
     }
     fn states(&self, engine: &Engine) -> BTreeMap<String, State> {
-        engine.plan(&[]).expect("plan").into_iter().map(|r| (r.id, r.state)).collect()
+        engine
+            .plan(&[])
+            .expect("plan")
+            .into_iter()
+            .map(|r| (r.id, r.state))
+            .collect()
     }
 }
 
 fn stale_set(states: &BTreeMap<String, State>) -> Vec<String> {
-    states.iter().filter(|(_, s)| **s != State::Fresh).map(|(k, _)| k.clone()).collect()
+    states
+        .iter()
+        .filter(|(_, s)| **s != State::Fresh)
+        .map(|(k, _)| k.clone())
+        .collect()
 }
 
 #[test]
@@ -168,7 +189,15 @@ fn second_run_recomputes_nothing() {
     assert!(first.record.steps.iter().all(|s| s.outcome == Outcome::Ran));
     assert_eq!(stale_set(&p.states(&e)), Vec::<String>::new());
     let second = p.engine().run(&[], 2).expect("run");
-    assert!(second.record.steps.iter().all(|s| s.outcome == Outcome::Cached), "{:?}", second.record.steps);
+    assert!(
+        second
+            .record
+            .steps
+            .iter()
+            .all(|s| s.outcome == Outcome::Cached),
+        "{:?}",
+        second.record.steps
+    );
     assert_eq!(first.artifacts, second.artifacts);
 }
 
@@ -193,10 +222,21 @@ fn set_makes_exactly_the_step_and_descendants_stale() {
     let mut e = p.engine();
     e.set_param("b.value=3.5").expect("set");
     assert_eq!(stale_set(&p.states(&e)), ["b", "top"]);
-    let reason = e.plan(&[]).expect("plan").into_iter().find(|r| r.id == "b").map(|r| r.reason);
+    let reason = e
+        .plan(&[])
+        .expect("plan")
+        .into_iter()
+        .find(|r| r.id == "b")
+        .map(|r| r.reason);
     assert_eq!(reason.as_deref(), Some("params changed"));
-    assert!(e.set_param("b.value=abc").is_err(), "type-checked against the kind's params");
-    assert!(e.set_param("b.nonsense=1").is_err(), "unknown params are refused");
+    assert!(
+        e.set_param("b.value=abc").is_err(),
+        "type-checked against the kind's params"
+    );
+    assert!(
+        e.set_param("b.nonsense=1").is_err(),
+        "unknown params are refused"
+    );
 }
 
 #[test]
@@ -227,7 +267,13 @@ fn corrupted_entry_is_detected_and_recomputed() {
     let p = Project::new(WORKFLOW);
     let e = p.engine();
     let first = e.run(&[], 2).expect("run");
-    let key = e.plan(&[]).expect("plan").into_iter().find(|r| r.id == "mid").map(|r| r.key).expect("mid");
+    let key = e
+        .plan(&[])
+        .expect("plan")
+        .into_iter()
+        .find(|r| r.id == "mid")
+        .map(|r| r.key)
+        .expect("mid");
     let entry = p.path().join(".buckle/cache/entries").join(&key);
     for file in ["record.json", "triple.parquet"] {
         let path = entry.join(file);
@@ -236,8 +282,18 @@ fn corrupted_entry_is_detected_and_recomputed() {
         bytes[n] ^= 0x01;
         std::fs::write(&path, bytes).expect("write");
         let again = p.engine().run(&[], 2).expect("run");
-        assert_eq!(again.record.corrupt_entries.len(), 1, "{file}: {:?}", again.record.corrupt_entries);
-        let mid = again.record.steps.iter().find(|s| s.id == "mid").expect("mid");
+        assert_eq!(
+            again.record.corrupt_entries.len(),
+            1,
+            "{file}: {:?}",
+            again.record.corrupt_entries
+        );
+        let mid = again
+            .record
+            .steps
+            .iter()
+            .find(|s| s.id == "mid")
+            .expect("mid");
         assert_eq!(mid.outcome, Outcome::Ran);
         assert_eq!(again.artifacts["mid"], first.artifacts["mid"]);
     }
@@ -248,14 +304,23 @@ fn failure_stops_descendants_but_not_independent_branches() {
     let wf = WORKFLOW.replace("params: {noise: true}", "params: {noise: true, fail: true}");
     let p = Project::new(&wf);
     let out = p.engine().run(&[], 2).expect("run");
-    let outcome: BTreeMap<&str, Outcome> = out.record.steps.iter().map(|s| (s.id.as_str(), s.outcome)).collect();
+    let outcome: BTreeMap<&str, Outcome> = out
+        .record
+        .steps
+        .iter()
+        .map(|s| (s.id.as_str(), s.outcome))
+        .collect();
     assert_eq!(outcome["mid"], Outcome::Failed);
     assert_eq!(outcome["top"], Outcome::Skipped);
     for done in ["a", "b", "per/s1", "per/s2"] {
         assert_eq!(outcome[done], Outcome::Ran);
     }
     assert_eq!(out.errors.len(), 1);
-    assert!(out.errors[0].message.starts_with("step mid: asked to fail"), "{}", out.errors[0]);
+    assert!(
+        out.errors[0].message.starts_with("step mid: asked to fail"),
+        "{}",
+        out.errors[0]
+    );
 }
 
 fn entries(cache: &Path) -> BTreeMap<String, Vec<u8>> {
@@ -263,7 +328,11 @@ fn entries(cache: &Path) -> BTreeMap<String, Vec<u8>> {
     let root = cache.join("entries");
     for e in std::fs::read_dir(&root).expect("entries").flatten() {
         for f in std::fs::read_dir(e.path()).expect("entry").flatten() {
-            let rel = format!("{}/{}", e.file_name().to_string_lossy(), f.file_name().to_string_lossy());
+            let rel = format!(
+                "{}/{}",
+                e.file_name().to_string_lossy(),
+                f.file_name().to_string_lossy()
+            );
             out.insert(rel, std::fs::read(f.path()).expect("read"));
         }
     }
@@ -278,21 +347,36 @@ fn jobs_one_and_two_give_byte_identical_artifacts() {
     p2.engine().run(&[], 2).expect("run");
     let a = entries(&p1.path().join(".buckle/cache"));
     let b = entries(&p2.path().join(".buckle/cache"));
-    assert_eq!(a.len(), 6 * 2 + 2, "record + manifest per entry, plus two tables");
+    assert_eq!(
+        a.len(),
+        6 * 2 + 2,
+        "record + manifest per entry, plus two tables"
+    );
     assert_eq!(a, b);
 }
 
 /// Child half of the kill test: runs the workflow with a stalled cache write.
 #[test]
 fn child_run_for_kill_test() {
-    let Ok(dir) = std::env::var("BUCKLE_TEST_KILL_DIR") else { return };
-    let p = Project { dir: tempfile::TempDir::new_in(&dir).expect("dir") };
+    let Ok(dir) = std::env::var("BUCKLE_TEST_KILL_DIR") else {
+        return;
+    };
+    let p = Project {
+        dir: tempfile::TempDir::new_in(&dir).expect("dir"),
+    };
     let _ = p.dir.path();
     let dir = PathBuf::from(dir);
     let text = std::fs::read_to_string(dir.join("workflow.yaml")).expect("read");
     let spec = Spec::parse("workflow.yaml", &text, &registry()).expect("parse");
-    let e = Engine::new(registry(), spec, &["s1".into(), "s2".into()], dir.join(".buckle/cache"), dir.join("data"), Arc::new(()))
-        .expect("engine");
+    let e = Engine::new(
+        registry(),
+        spec,
+        &["s1".into(), "s2".into()],
+        dir.join(".buckle/cache"),
+        dir.join("data"),
+        Arc::new(()),
+    )
+    .expect("engine");
     let _ = e.run(&["a".to_string()], 1);
 }
 
@@ -301,7 +385,12 @@ fn sigkill_mid_write_leaves_nothing_served() {
     let p = Project::new(WORKFLOW);
     let exe = std::env::current_exe().expect("exe");
     let mut child = std::process::Command::new(exe)
-        .args(["--exact", "child_run_for_kill_test", "--nocapture", "--test-threads=1"])
+        .args([
+            "--exact",
+            "child_run_for_kill_test",
+            "--nocapture",
+            "--test-threads=1",
+        ])
         .env("BUCKLE_TEST_KILL_DIR", p.path())
         .env("BUCKLE_FAULT_PAUSE_MS", "30000")
         .stdout(std::process::Stdio::null())
@@ -312,11 +401,11 @@ fn sigkill_mid_write_leaves_nothing_served() {
     let tmp = p.path().join(".buckle/cache/tmp");
     let mut inside = false;
     for _ in 0..600 {
-        if let Ok(rd) = std::fs::read_dir(&tmp) {
-            if rd.flatten().any(|e| e.path().join("record.json").exists()) {
-                inside = true;
-                break;
-            }
+        if let Ok(rd) = std::fs::read_dir(&tmp)
+            && rd.flatten().any(|e| e.path().join("record.json").exists())
+        {
+            inside = true;
+            break;
         }
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
@@ -325,10 +414,18 @@ fn sigkill_mid_write_leaves_nothing_served() {
     assert!(inside, "child never reached the stalled write");
     let e = p.engine();
     let states = p.states(&e);
-    assert_eq!(states["a"], State::Missing, "a half-written entry must not count as cached");
+    assert_eq!(
+        states["a"],
+        State::Missing,
+        "a half-written entry must not count as cached"
+    );
     let out = e.run(&["a".to_string()], 1).expect("run after kill");
     assert_eq!(out.record.steps[0].outcome, Outcome::Ran);
-    assert_eq!(std::fs::read_dir(&tmp).expect("tmp").count(), 0, "the dead run's temp dir is swept");
+    assert_eq!(
+        std::fs::read_dir(&tmp).expect("tmp").count(),
+        0,
+        "the dead run's temp dir is swept"
+    );
 }
 
 #[test]
@@ -337,7 +434,10 @@ fn same_seed_same_draws_other_seed_other_draws() {
     let p2 = Project::new(&WORKFLOW.replace("seed: 7", "seed: 8"));
     let a = p1.engine().run(&["mid".to_string()], 1).expect("run");
     let b = p2.engine().run(&["mid".to_string()], 2).expect("run");
-    let c = Project::new(WORKFLOW).engine().run(&["mid".to_string()], 2).expect("run");
+    let c = Project::new(WORKFLOW)
+        .engine()
+        .run(&["mid".to_string()], 2)
+        .expect("run");
     assert_ne!(a.artifacts["mid"], b.artifacts["mid"]);
     assert_eq!(a.artifacts["mid"], c.artifacts["mid"]);
 }

@@ -2,10 +2,9 @@
 
 use std::sync::Arc;
 
-use super::Common;
 use super::project::Project;
+use super::{App, Common};
 use crate::error::Result;
-use crate::pipeline;
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 pub enum Format {
@@ -13,9 +12,9 @@ pub enum Format {
     Mermaid,
 }
 
-pub fn dag(common: &Common, format: Format) -> Result<i32> {
+pub fn dag(app: App, common: &Common, format: Format) -> Result<i32> {
     let mut project = Project::locate(common)?;
-    let engine = project.engine(common, pipeline::registry(), Arc::new(()))?;
+    let engine = project.engine(common, (app.registry)(), Arc::new(()))?;
     let g = &engine.graph;
     let mut out = String::new();
     match format {
@@ -23,11 +22,17 @@ pub fn dag(common: &Common, format: Format) -> Result<i32> {
             out.push_str("digraph buckle {\n  rankdir=LR;\n");
             for inst in &g.instances {
                 let kind = &engine.spec.steps[inst.step].kind;
-                out.push_str(&format!("  \"{}\" [label=\"{}\\n({kind})\"];\n", inst.id, inst.id));
+                out.push_str(&format!(
+                    "  \"{}\" [label=\"{}\\n({kind})\"];\n",
+                    inst.id, inst.id
+                ));
             }
             for inst in &g.instances {
                 for &n in &inst.needs {
-                    out.push_str(&format!("  \"{}\" -> \"{}\";\n", g.instances[n].id, inst.id));
+                    out.push_str(&format!(
+                        "  \"{}\" -> \"{}\";\n",
+                        g.instances[n].id, inst.id
+                    ));
                 }
             }
             out.push_str("}\n");

@@ -8,12 +8,33 @@ pub mod project;
 mod run;
 mod verify;
 
+use std::any::Any;
 use std::ffi::OsString;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use clap::{Args, Parser, Subcommand};
 
 use crate::error::Result;
+use crate::workflow::Registry;
+
+/// The step kinds and environment a `buckle` binary is built with: the paper's, or a test's.
+#[derive(Clone, Copy)]
+pub struct App {
+    pub registry: fn() -> Registry,
+    /// Load (and validate) what steps read besides their inputs, from the data folder.
+    pub environment: fn(&Path) -> Result<Arc<dyn Any + Send + Sync>>,
+}
+
+impl App {
+    /// The paper's pipeline.
+    pub fn paper() -> App {
+        App {
+            registry: crate::pipeline::registry,
+            environment: crate::pipeline::environment,
+        }
+    }
+}
 
 /// Regenerate "Quantifying gliding forces of filamentous cyanobacteria by self-buckling".
 #[derive(Debug, Parser)]
@@ -49,6 +70,19 @@ pub enum Command {
     Run {
         /// Step ids, instances (`step/species`) or panel ids (`fig3b`).
         targets: Vec<String>,
+        /// Where steps run: this machine, or Slurm jobs against the shared cache.
+        #[arg(long, value_enum, default_value = "local")]
+        executor: run::ExecutorChoice,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Run single instances whose inputs are cached (the body of a cluster job).
+    RunStep {
+        /// Instance ids; with --array-task, the one at index $SLURM_ARRAY_TASK_ID.
+        #[arg(required = true)]
+        instances: Vec<String>,
+        #[arg(long)]
+        array_task: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -83,8 +117,13 @@ pub enum Command {
     },
 }
 
-/// Parse `args`, run the command, print any error; returns the process exit code.
+/// Parse `args`, run the paper's command, print any error; returns the process exit code.
 pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
+    main_with(App::paper(), args)
+}
+
+/// [`main`] with another set of step kinds (tests build a binary with test-only kinds).
+pub fn main_with(app: App, args: impl IntoIterator<Item = OsString>) -> i32 {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -93,7 +132,7 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
             return code;
         }
     };
-    match dispatch(cli.command) {
+    match dispatch(app, cli.command) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("buckle: {e}");
@@ -102,12 +141,25 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
     }
 }
 
-fn dispatch(command: Command) -> Result<i32> {
+fn dispatch(app: App, command: Command) -> Result<i32> {
     match command {
-        Command::Run { targets, common } => run::run(&common, &targets),
-        Command::Plan { targets, json, common } => plan::plan(&common, &targets, json),
-        Command::Dag { format, common } => dag::dag(&common, format),
-        Command::Verify { bless, common } => verify::verify(&common, bless),
+        Command::Run {
+            targets,
+            executor,
+            common,
+        } => run::run(app, &common, &targets, executor),
+        Command::RunStep {
+            instances,
+            array_task,
+            common,
+        } => run::run_step(app, &common, &instances, array_task),
+        Command::Plan {
+            targets,
+            json,
+            common,
+        } => plan::plan(app, &common, &targets, json),
+        Command::Dag { format, common } => dag::dag(app, &common, format),
+        Command::Verify { bless, common } => verify::verify(app, &common, bless),
         Command::Clean { common } => clean::clean(&common),
     }
 }

@@ -1,32 +1,65 @@
-//! `buckle run`: run what the targets need, then write results.json and the run record.
+//! `buckle run` and `buckle run-step`: run what the targets need, then write results.json and
+//! the run record.
 
-use super::Common;
 use super::project::{Project, jobs};
+use super::{App, Common};
 use crate::error::{Error, ErrorKind, Result};
-use crate::pipeline;
 use crate::workflow::cache::atomic_write;
-use crate::workflow::{Outcome, RunOutcome, results};
+use crate::workflow::slurm::Slurm;
+use crate::workflow::{Executor, Local, Outcome, RunOutcome, results};
 
-pub fn run(common: &Common, targets: &[String]) -> Result<i32> {
-    let (project, outcome) = execute(common, targets)?;
+/// `--executor`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum ExecutorChoice {
+    Local,
+    Slurm,
+}
+
+pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice) -> Result<i32> {
+    let (project, outcome) = match choice {
+        ExecutorChoice::Local => execute(app, common, targets, &Local)?,
+        ExecutorChoice::Slurm => {
+            let slurm = Slurm::for_invocation(common)?;
+            execute(app, common, targets, &slurm)?
+        }
+    };
     finish(&project, &outcome)
 }
 
 /// Run and write the run record; shared with `verify`.
-pub fn execute(common: &Common, targets: &[String]) -> Result<(Project, RunOutcome)> {
+pub fn execute(
+    app: App,
+    common: &Common,
+    targets: &[String],
+    executor: &dyn Executor,
+) -> Result<(Project, RunOutcome)> {
     let mut project = Project::locate(common)?;
-    let env = pipeline::environment(&project.root, &project.workflow)?;
-    let engine = project.engine(common, pipeline::registry(), env)?;
-    let outcome = engine.run(targets, jobs(common))?;
-    let record = serde_json::to_vec_pretty(&outcome.record).map_err(|e| Error::failed(e.to_string()))?;
-    atomic_write(&project.cache_dir.join("..").join("runs").join("last.json"), &record)?;
+    let env = (app.environment)(&project.data_dir)?;
+    let engine = project.engine(common, (app.registry)(), env)?;
+    let outcome = engine.run_with(targets, jobs(common), executor)?;
+    let record =
+        serde_json::to_vec_pretty(&outcome.record).map_err(|e| Error::failed(e.to_string()))?;
+    atomic_write(
+        &project.cache_dir.join("..").join("runs").join("last.json"),
+        &record,
+    )?;
     Ok((project, outcome))
 }
 
 /// Report errors, or write results.json; return the exit code.
 pub fn finish(project: &Project, outcome: &RunOutcome) -> Result<i32> {
-    let ran = outcome.record.steps.iter().filter(|s| s.outcome == Outcome::Ran).count();
-    let cached = outcome.record.steps.iter().filter(|s| s.outcome == Outcome::Cached).count();
+    let ran = outcome
+        .record
+        .steps
+        .iter()
+        .filter(|s| s.outcome == Outcome::Ran)
+        .count();
+    let cached = outcome
+        .record
+        .steps
+        .iter()
+        .filter(|s| s.outcome == Outcome::Cached)
+        .count();
     if !outcome.errors.is_empty() {
         for e in &outcome.errors {
             eprintln!("buckle: {e}");
@@ -36,7 +69,8 @@ pub fn finish(project: &Project, outcome: &RunOutcome) -> Result<i32> {
         return Ok(if input { 2 } else { 1 });
     }
     let merged = results::merge(&outcome.artifacts)?;
-    let mut text = serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
+    let mut text =
+        serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
     text.push('\n');
     atomic_write(&project.reports_dir.join("results.json"), text.as_bytes())?;
     eprintln!(
@@ -44,5 +78,37 @@ pub fn finish(project: &Project, outcome: &RunOutcome) -> Result<i32> {
         outcome.record.wall_s,
         project.reports_dir.join("results.json").display()
     );
+    Ok(0)
+}
+
+/// `buckle run-step`: compute single instances against the cache, as a cluster job does.
+pub fn run_step(app: App, common: &Common, instances: &[String], array_task: bool) -> Result<i32> {
+    let chosen: Vec<String> = if array_task {
+        let task = std::env::var("SLURM_ARRAY_TASK_ID")
+            .ok()
+            .and_then(|v| v.parse::<usize>().ok())
+            .ok_or_else(|| {
+                Error::input("--array-task: SLURM_ARRAY_TASK_ID is not set to an index")
+            })?;
+        let one = instances.get(task).ok_or_else(|| {
+            Error::input(format!(
+                "--array-task: index {task} beyond {} instances",
+                instances.len()
+            ))
+        })?;
+        vec![one.clone()]
+    } else {
+        instances.to_vec()
+    };
+    let mut project = Project::locate(common)?;
+    let env = (app.environment)(&project.data_dir)?;
+    let engine = project.engine(common, (app.registry)(), env)?;
+    for id in &chosen {
+        let out = engine.run_step(id, jobs(common))?;
+        if let Some(e) = out.errors.into_iter().next() {
+            return Err(e);
+        }
+        eprintln!("buckle: run-step {id} done");
+    }
     Ok(0)
 }

@@ -12,8 +12,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::Common;
 use super::run::{execute, finish};
+use super::{App, Common};
 use crate::error::{Error, Result};
 use crate::workflow::cache::atomic_write;
 use crate::workflow::results::flatten;
@@ -74,14 +74,24 @@ pub fn compare(reference: &Reference, actual: &Value) -> Vec<Drift> {
         let tol = reference.tolerances.for_key(k);
         let allowed = format!("abs {:e} + rel {:e}", tol.abs, tol.rel);
         match got.get(k) {
-            None => drifts.push(Drift { key: k.clone(), reference: w.to_string(), actual: "(missing)".into(), allowed }),
+            None => drifts.push(Drift {
+                key: k.clone(),
+                reference: w.to_string(),
+                actual: "(missing)".into(),
+                allowed,
+            }),
             Some(g) => {
                 let ok = match (w.as_f64(), g.as_f64()) {
                     (Some(a), Some(b)) => (a - b).abs() <= tol.abs + tol.rel * a.abs(),
                     _ => w == g,
                 };
                 if !ok {
-                    drifts.push(Drift { key: k.clone(), reference: w.to_string(), actual: g.to_string(), allowed });
+                    drifts.push(Drift {
+                        key: k.clone(),
+                        reference: w.to_string(),
+                        actual: g.to_string(),
+                        allowed,
+                    });
                 }
             }
         }
@@ -99,8 +109,8 @@ pub fn compare(reference: &Reference, actual: &Value) -> Vec<Drift> {
     drifts
 }
 
-pub fn verify(common: &Common, bless: bool) -> Result<i32> {
-    let (project, outcome) = execute(common, &[])?;
+pub fn verify(app: App, common: &Common, bless: bool) -> Result<i32> {
+    let (project, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
     let code = finish(&project, &outcome)?;
     if code != 0 {
         return Ok(code);
@@ -110,35 +120,63 @@ pub fn verify(common: &Common, bless: bool) -> Result<i32> {
     let ref_path = project.reports_dir.join("reference").join("results.json");
     if bless {
         let tolerances = match std::fs::read(&ref_path) {
-            Ok(bytes) => serde_json::from_slice::<Reference>(&bytes)
-                .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?
-                .tolerances,
-            Err(_) => Tolerances { default: Tolerance { rel: 1e-9, abs: 1e-12 }, keys: BTreeMap::new() },
+            Ok(bytes) => {
+                serde_json::from_slice::<Reference>(&bytes)
+                    .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?
+                    .tolerances
+            }
+            Err(_) => Tolerances {
+                default: Tolerance {
+                    rel: 1e-9,
+                    abs: 1e-12,
+                },
+                keys: BTreeMap::new(),
+            },
         };
-        let r = Reference { tolerances, results: actual };
-        let mut text = serde_json::to_string_pretty(&r).map_err(|e| Error::failed(e.to_string()))?;
+        let r = Reference {
+            tolerances,
+            results: actual,
+        };
+        let mut text =
+            serde_json::to_string_pretty(&r).map_err(|e| Error::failed(e.to_string()))?;
         text.push('\n');
         atomic_write(&ref_path, text.as_bytes())?;
         eprintln!("buckle: blessed {}", ref_path.display());
         return Ok(0);
     }
-    let bytes = std::fs::read(&ref_path).map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
-    let reference: Reference =
-        serde_json::from_slice(&bytes).map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
+    let bytes = std::fs::read(&ref_path)
+        .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
+    let reference: Reference = serde_json::from_slice(&bytes)
+        .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
     let drifts = compare(&reference, &actual);
     if drifts.is_empty() {
-        println!("verify: {} keys match {}", flatten(&actual).len(), ref_path.display());
+        println!(
+            "verify: {} keys match {}",
+            flatten(&actual).len(),
+            ref_path.display()
+        );
         return Ok(0);
     }
-    println!("{:<60} {:>24} {:>24}  allowed", "key", "reference", "actual");
+    println!(
+        "{:<60} {:>24} {:>24}  allowed",
+        "key", "reference", "actual"
+    );
     for d in &drifts {
-        println!("{:<60} {:>24} {:>24}  {}", d.key, d.reference, d.actual, d.allowed);
+        println!(
+            "{:<60} {:>24} {:>24}  {}",
+            d.key, d.reference, d.actual, d.allowed
+        );
     }
-    Err(Error::drift(format!("{} result(s) drifted from {}", drifts.len(), ref_path.display())))
+    Err(Error::drift(format!(
+        "{} result(s) drifted from {}",
+        drifts.len(),
+        ref_path.display()
+    )))
 }
 
 fn read_json(path: &std::path::Path) -> Result<Value> {
-    let bytes = std::fs::read(path).map_err(|e| Error::failed(format!("{}: {e}", path.display())))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::failed(format!("{}: {e}", path.display())))?;
     serde_json::from_slice(&bytes).map_err(|e| Error::failed(format!("{}: {e}", path.display())))
 }
 
@@ -150,8 +188,17 @@ mod tests {
     fn reference() -> Reference {
         Reference {
             tolerances: Tolerances {
-                default: Tolerance { rel: 1e-9, abs: 0.0 },
-                keys: BTreeMap::from([("species.*.lc".to_string(), Tolerance { rel: 0.01, abs: 0.0 })]),
+                default: Tolerance {
+                    rel: 1e-9,
+                    abs: 0.0,
+                },
+                keys: BTreeMap::from([(
+                    "species.*.lc".to_string(),
+                    Tolerance {
+                        rel: 0.01,
+                        abs: 0.0,
+                    },
+                )]),
             },
             results: json!({"theory": {"critical_gamma": 30.5722}, "species": {"a": {"lc": 100.0}}, "t": "mw"}),
         }
@@ -162,7 +209,10 @@ mod tests {
         let r = reference();
         assert!(compare(&r, &r.results).is_empty());
         let within = json!({"theory": {"critical_gamma": 30.5722}, "species": {"a": {"lc": 100.5}}, "t": "mw"});
-        assert!(compare(&r, &within).is_empty(), "1 % tolerance on species.*.lc");
+        assert!(
+            compare(&r, &within).is_empty(),
+            "1 % tolerance on species.*.lc"
+        );
         let off = json!({"theory": {"critical_gamma": 30.5723}, "species": {"a": {"lc": 100.0}}, "t": "mw"});
         let d = compare(&r, &off);
         assert_eq!(d.len(), 1);

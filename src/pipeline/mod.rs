@@ -14,6 +14,6 @@ pub fn registry() -> Registry {
 }
 
 /// What steps may read besides their inputs.
-pub fn environment(_root: &Path, _workflow: &Path) -> Result<Arc<dyn Any + Send + Sync>> {
+pub fn environment(_data_dir: &Path) -> Result<Arc<dyn Any + Send + Sync>> {
     Ok(Arc::new(()))
 }

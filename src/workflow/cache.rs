@@ -77,8 +77,9 @@ impl Cache {
     pub fn open(root: impl Into<PathBuf>) -> Result<Cache> {
         let root = root.into();
         for sub in ["entries", "state", "tmp"] {
-            fs::create_dir_all(root.join(sub))
-                .map_err(|e| Error::failed(format!("cannot create cache {}: {e}", root.display())))?;
+            fs::create_dir_all(root.join(sub)).map_err(|e| {
+                Error::failed(format!("cannot create cache {}: {e}", root.display()))
+            })?;
         }
         Ok(Cache { root })
     }
@@ -90,11 +91,18 @@ impl Cache {
     /// Take the run lock. A second `buckle` waits for the first, saying so once.
     pub fn lock(&self) -> Result<CacheLock> {
         let path = self.root.join("LOCK");
-        let file = File::options().create(true).truncate(false).write(true).open(&path)?;
+        let file = File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)?;
         match file.try_lock() {
             Ok(()) => {}
             Err(fs::TryLockError::WouldBlock) => {
-                eprintln!("buckle: another run holds {}; waiting for it to finish", path.display());
+                eprintln!(
+                    "buckle: another run holds {}; waiting for it to finish",
+                    path.display()
+                );
                 file.lock()?;
             }
             Err(fs::TryLockError::Error(e)) => return Err(e.into()),
@@ -128,7 +136,8 @@ impl Cache {
         }
         let mut bytes_of = BTreeMap::new();
         for (name, want) in &manifest.files {
-            let bytes = fs::read(dir.join(name)).map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
+            let bytes =
+                fs::read(dir.join(name)).map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
             if &hash_hex(&bytes) != want {
                 return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
             }
@@ -137,7 +146,10 @@ impl Cache {
         let record: RecordFile = bytes_of
             .get("record.json")
             .ok_or_else(|| LoadError::Corrupt("record.json missing".into()))
-            .and_then(|b| serde_json::from_slice(b).map_err(|e| LoadError::Corrupt(format!("record.json: {e}"))))?;
+            .and_then(|b| {
+                serde_json::from_slice(b)
+                    .map_err(|e| LoadError::Corrupt(format!("record.json: {e}")))
+            })?;
         let mut tables = BTreeMap::new();
         for (name, bytes) in bytes_of {
             if let Some(table) = name.strip_suffix(".parquet") {
@@ -147,7 +159,13 @@ impl Cache {
                 tables.insert(table.to_string(), df);
             }
         }
-        Ok(Artifact { kind: record.kind, record: record.record, results: record.results, tables, notes: record.notes })
+        Ok(Artifact {
+            kind: record.kind,
+            record: record.record,
+            results: record.results,
+            tables,
+            notes: record.notes,
+        })
     }
 
     /// Move a bad entry out of the way so it is never served again.
@@ -161,7 +179,10 @@ impl Cache {
             return Ok(());
         }
         let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-        let tmp = self.root.join("tmp").join(format!("{key}-{}-{n}", std::process::id()));
+        let tmp = self
+            .root
+            .join("tmp")
+            .join(format!("{key}-{}-{n}", std::process::id()));
         fs::create_dir_all(&tmp)?;
         let mut files = BTreeMap::new();
         let record = RecordFile {
@@ -175,7 +196,9 @@ impl Cache {
         files.insert("record.json".to_string(), hash_hex(&record_bytes));
         for (name, df) in &artifact.tables {
             if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-                return Err(Error::failed(format!("{instance}: table name '{name}' is not [A-Za-z0-9_]+")));
+                return Err(Error::failed(format!(
+                    "{instance}: table name '{name}' is not [A-Za-z0-9_]+"
+                )));
             }
             let mut buf = Vec::new();
             ParquetWriter::new(&mut buf)
@@ -186,8 +209,13 @@ impl Cache {
             files.insert(file, hash_hex(&buf));
         }
         fault_injection_pause();
-        let manifest = Manifest { key: key.to_string(), instance: instance.to_string(), files };
-        let manifest_bytes = serde_json::to_vec_pretty(&manifest).map_err(|e| Error::failed(e.to_string()))?;
+        let manifest = Manifest {
+            key: key.to_string(),
+            instance: instance.to_string(),
+            files,
+        };
+        let manifest_bytes =
+            serde_json::to_vec_pretty(&manifest).map_err(|e| Error::failed(e.to_string()))?;
         write_synced(&tmp.join("MANIFEST.json"), &manifest_bytes)?;
         sync_dir(&tmp);
         let dest = self.entry_dir(key);
@@ -202,14 +230,22 @@ impl Cache {
 
     /// Key parts of the instance's latest successful run.
     pub fn pointer(&self, instance: &str) -> Option<KeyParts> {
-        let bytes = fs::read(self.root.join("state").join(format!("{}.json", escape_instance(instance)))).ok()?;
+        let bytes = fs::read(
+            self.root
+                .join("state")
+                .join(format!("{}.json", escape_instance(instance))),
+        )
+        .ok()?;
         serde_json::from_slice(&bytes).ok()
     }
 
     pub fn set_pointer(&self, instance: &str, parts: &KeyParts) -> Result<()> {
         let dir = self.root.join("state");
         let bytes = serde_json::to_vec_pretty(parts).map_err(|e| Error::failed(e.to_string()))?;
-        atomic_write(&dir.join(format!("{}.json", escape_instance(instance))), &bytes)
+        atomic_write(
+            &dir.join(format!("{}.json", escape_instance(instance))),
+            &bytes,
+        )
     }
 
     /// Remove everything.
@@ -224,7 +260,10 @@ impl Cache {
 /// Test-only fault injection: `BUCKLE_FAULT_PAUSE_MS` stalls a cache write after the data
 /// files and before the manifest, so a test can SIGKILL the process mid-write.
 fn fault_injection_pause() {
-    if let Some(ms) = std::env::var("BUCKLE_FAULT_PAUSE_MS").ok().and_then(|v| v.parse::<u64>().ok()) {
+    if let Some(ms) = std::env::var("BUCKLE_FAULT_PAUSE_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
         std::thread::sleep(std::time::Duration::from_millis(ms));
     }
 }
@@ -234,7 +273,10 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir)?;
     let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let name = path.file_name().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
     write_synced(&tmp, bytes)?;
     fs::rename(&tmp, path)?;

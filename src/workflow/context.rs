@@ -28,7 +28,11 @@ pub struct StepContext {
 
 impl StepContext {
     /// A test-friendly constructor: no inputs, the given environment.
-    pub fn standalone(instance: &str, species: Option<&str>, env: Arc<dyn Any + Send + Sync>) -> Self {
+    pub fn standalone(
+        instance: &str,
+        species: Option<&str>,
+        env: Arc<dyn Any + Send + Sync>,
+    ) -> Self {
         StepContext {
             instance: instance.to_string(),
             species: species.map(str::to_string),
@@ -54,9 +58,9 @@ impl StepContext {
 
     /// The application's environment (the validated dataset), by type.
     pub fn env<T: 'static>(&self) -> Result<&T> {
-        self.env
-            .downcast_ref::<T>()
-            .ok_or_else(|| Error::failed(format!("{}: environment has the wrong type", self.instance)))
+        self.env.downcast_ref::<T>().ok_or_else(|| {
+            Error::failed(format!("{}: environment has the wrong type", self.instance))
+        })
     }
 
     /// Path of a data file this step declared in `reads`.
@@ -83,18 +87,29 @@ impl StepContext {
         self.inputs.get_key_value(&format!("{step}/{sp}"))
     }
 
+    /// Instance ids of all inputs, sorted.
+    pub fn input_ids(&self) -> Vec<&str> {
+        self.inputs.keys().map(String::as_str).collect()
+    }
+
     /// The raw artifact of an input (for its tables).
     pub fn input_artifact(&self, step: &str) -> Result<&Artifact> {
-        self.find(step)
-            .map(|(_, a)| a.as_ref())
-            .ok_or_else(|| Error::failed(format!("{}: no input '{step}' (add it to needs)", self.instance)))
+        self.find(step).map(|(_, a)| a.as_ref()).ok_or_else(|| {
+            Error::failed(format!(
+                "{}: no input '{step}' (add it to needs)",
+                self.instance
+            ))
+        })
     }
 
     /// The typed record of the input `step` (or `step/<my species>`), produced by kind `K`.
     pub fn input<K: StepKind>(&self, step: &str) -> Result<K::Output> {
-        let (id, a) = self
-            .find(step)
-            .ok_or_else(|| Error::failed(format!("{}: no input '{step}' (add it to needs)", self.instance)))?;
+        let (id, a) = self.find(step).ok_or_else(|| {
+            Error::failed(format!(
+                "{}: no input '{step}' (add it to needs)",
+                self.instance
+            ))
+        })?;
         decode::<K>(id, a)
     }
 

@@ -32,7 +32,10 @@ impl Graph {
         let mut by_step: BTreeMap<&str, Vec<(Option<String>, String)>> = BTreeMap::new();
         for s in &spec.steps {
             let list = match s.per {
-                Some(Per::Species) => species.iter().map(|sp| (Some(sp.clone()), format!("{}/{sp}", s.id))).collect(),
+                Some(Per::Species) => species
+                    .iter()
+                    .map(|sp| (Some(sp.clone()), format!("{}/{sp}", s.id)))
+                    .collect(),
                 None => vec![(None, s.id.clone())],
             };
             by_step.insert(s.id.as_str(), list);
@@ -45,7 +48,10 @@ impl Graph {
                 for n in &s.needs {
                     let target = need_step(n);
                     let Some(cands) = by_step.get(target) else {
-                        return Err(Error::input(format!("{}: needs unknown step '{n}'", spec.locate(&s.id))));
+                        return Err(Error::input(format!(
+                            "{}: needs unknown step '{n}'",
+                            spec.locate(&s.id)
+                        )));
                     };
                     if n.contains('/') {
                         if !cands.iter().any(|(_, cid)| cid == n) {
@@ -108,7 +114,11 @@ impl Graph {
                 panels.entry(p.clone()).or_default().push(i);
             }
         }
-        Ok(Graph { index: placed, instances, panels })
+        Ok(Graph {
+            index: placed,
+            instances,
+            panels,
+        })
     }
 
     /// Instances a target name denotes: an instance id, a step id, or a panel id.
@@ -131,7 +141,10 @@ impl Graph {
         }
         let mut known: Vec<&str> = spec.steps.iter().map(|s| s.id.as_str()).collect();
         known.extend(self.panels.keys().map(String::as_str));
-        Err(Error::input(format!("unknown target '{target}' (steps and panels: {})", known.join(", "))))
+        Err(Error::input(format!(
+            "unknown target '{target}' (steps and panels: {})",
+            known.join(", ")
+        )))
     }
 
     /// The targets and everything upstream of them, in topological order. No targets: all.

@@ -75,7 +75,10 @@ impl KeyParts {
     pub fn diff_reason(&self, old: &KeyParts) -> String {
         let mut why = Vec::new();
         if self.kind != old.kind || self.version != old.version {
-            why.push(format!("kind {} v{} (was {} v{})", self.kind, self.version, old.kind, old.version));
+            why.push(format!(
+                "kind {} v{} (was {} v{})",
+                self.kind, self.version, old.kind, old.version
+            ));
         }
         if self.params_hash != old.params_hash {
             why.push("params changed".to_string());
@@ -108,7 +111,10 @@ mod tests {
     #[test]
     fn canonical_json_sorts_keys_at_every_level() {
         let a = json!({"b": 1, "a": {"y": [1, {"d": 2, "c": 3}], "x": null}});
-        assert_eq!(canonical_json(&a), r#"{"a":{"x":null,"y":[1,{"c":3,"d":2}]},"b":1}"#);
+        assert_eq!(
+            canonical_json(&a),
+            r#"{"a":{"x":null,"y":[1,{"c":3,"d":2}]},"b":1}"#
+        );
     }
 
     #[test]

@@ -52,7 +52,12 @@ pub struct StepOutput<T> {
 
 impl<T> StepOutput<T> {
     pub fn new(record: T) -> Self {
-        StepOutput { record, results: BTreeMap::new(), tables: BTreeMap::new(), notes: vec![] }
+        StepOutput {
+            record,
+            results: BTreeMap::new(),
+            tables: BTreeMap::new(),
+            notes: vec![],
+        }
     }
     /// Add one `results.json` entry.
     pub fn result(mut self, key: impl Into<String>, value: impl Serialize) -> Self {
@@ -157,7 +162,8 @@ pub struct Registry {
 
 impl Registry {
     pub fn register<K: StepKind>(&mut self) -> &mut Self {
-        self.kinds.insert(K::NAME, Arc::new(Registered::<K>(std::marker::PhantomData)));
+        self.kinds
+            .insert(K::NAME, Arc::new(Registered::<K>(std::marker::PhantomData)));
         self
     }
     pub fn get(&self, name: &str) -> Option<&Arc<dyn DynKind>> {

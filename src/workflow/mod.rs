@@ -5,6 +5,7 @@
 pub mod artifact;
 pub mod cache;
 pub mod context;
+pub mod executor;
 pub mod graph;
 pub mod key;
 pub mod kind;
@@ -15,6 +16,7 @@ pub mod record;
 pub mod results;
 pub mod scheduler;
 pub mod seed;
+pub mod slurm;
 pub mod spec;
 
 use std::any::Any;
@@ -26,6 +28,7 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 pub use artifact::{Artifact, Table};
 pub use cache::Cache;
 pub use context::StepContext;
+pub use executor::{Executor, Local};
 pub use graph::Graph;
 pub use kind::{DynKind, Registry, StepKind, StepOutput};
 pub use plan::{PlanRow, State};
@@ -67,7 +70,15 @@ impl Engine {
     ) -> Result<Engine> {
         let graph = Graph::build(&spec, species)?;
         let cache = Cache::open(cache_dir)?;
-        Ok(Engine { registry, spec, graph, cache, data_dir, env, forced: BTreeSet::new() })
+        Ok(Engine {
+            registry,
+            spec,
+            graph,
+            cache,
+            data_dir,
+            env,
+            forced: BTreeSet::new(),
+        })
     }
 
     /// Apply `--set STEP.PARAM=VALUE` (VALUE is read as YAML: `3`, `0.5`, `true`, `[1, 2]`).
@@ -115,13 +126,35 @@ impl Engine {
     /// Each closure instance's state, in topological order.
     pub fn plan(&self, targets: &[String]) -> Result<Vec<PlanRow>> {
         let closure = self.graph.closure(&self.spec, targets)?;
-        plan::plan(&self.spec, &self.graph, &self.registry, &self.cache, &self.data_dir, &closure, &self.forced)
+        plan::plan(
+            &self.spec,
+            &self.graph,
+            &self.registry,
+            &self.cache,
+            &self.data_dir,
+            &closure,
+            &self.forced,
+        )
     }
 
-    /// Run what `targets` need (all if empty) with `jobs` threads.
+    /// Run what `targets` need (all if empty) with `jobs` threads on this machine.
     pub fn run(&self, targets: &[String], jobs: usize) -> Result<RunOutcome> {
+        self.run_with(targets, jobs, &Local)
+    }
+
+    /// Run what `targets` need with the given executor. Holds the cache lock throughout; the
+    /// executor's jobs write entries without it (entries are keyed and renamed into place).
+    pub fn run_with(
+        &self,
+        targets: &[String],
+        jobs: usize,
+        executor: &dyn Executor,
+    ) -> Result<RunOutcome> {
         let t0 = Instant::now();
-        let started_unix_s = SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+        let started_unix_s = SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .map(|d| d.as_secs())
+            .unwrap_or(0);
         let _lock = self.cache.lock()?;
         let rows = self.plan(targets)?;
         let mut available = BTreeMap::new();
@@ -152,14 +185,17 @@ impl Engine {
                         cache::LoadError::Missing => "entry vanished".to_string(),
                         cache::LoadError::Corrupt(why) => why,
                     };
-                    eprintln!("buckle: cache entry of {} failed verification ({why}); recomputing", r.id);
+                    eprintln!(
+                        "buckle: cache entry of {} failed verification ({why}); recomputing",
+                        r.id
+                    );
                     self.cache.discard(&r.key);
                     corrupt_entries.push(format!("{}: {why}", r.id));
                     to_run.insert(r.index);
                 }
             }
         }
-        let exec = scheduler::execute(self, &rows, &to_run, available, jobs);
+        let exec = executor.execute(self, &rows, &to_run, available, jobs);
         records.extend(exec.records);
         records.sort_by(|a, b| a.id.cmp(&b.id));
         let artifacts = exec
@@ -167,8 +203,86 @@ impl Engine {
             .into_iter()
             .map(|(i, a)| (self.graph.instances[i].id.clone(), a))
             .collect();
-        let record =
-            RunRecord { started_unix_s, jobs, wall_s: t0.elapsed().as_secs_f64(), steps: records, corrupt_entries };
-        Ok(RunOutcome { rows, artifacts, record, errors: exec.errors })
+        let record = RunRecord {
+            started_unix_s,
+            jobs,
+            wall_s: t0.elapsed().as_secs_f64(),
+            steps: records,
+            corrupt_entries,
+        };
+        Ok(RunOutcome {
+            rows,
+            artifacts,
+            record,
+            errors: exec.errors,
+        })
+    }
+
+    /// Run exactly one instance whose inputs are all cached: the body of a cluster job
+    /// (`buckle run-step`). Takes no lock: the coordinating run holds it.
+    pub fn run_step(&self, instance: &str, jobs: usize) -> Result<RunOutcome> {
+        let &idx = self
+            .graph
+            .index
+            .get(instance)
+            .ok_or_else(|| Error::input(format!("run-step: no instance '{instance}'")))?;
+        let t0 = Instant::now();
+        let rows = self.plan(&[instance.to_string()])?;
+        let mut available = BTreeMap::new();
+        let mut records = Vec::new();
+        let wanted: BTreeSet<usize> = self.graph.instances[idx]
+            .needs
+            .iter()
+            .copied()
+            .chain([idx])
+            .collect();
+        for r in rows.iter().filter(|r| wanted.contains(&r.index)) {
+            if r.state != State::Fresh {
+                if r.index == idx {
+                    continue;
+                }
+                return Err(Error::failed(format!(
+                    "run-step {instance}: input {} is not cached ({})",
+                    r.id, r.reason
+                )));
+            }
+            match self.cache.load(&r.key) {
+                Ok(a) => {
+                    available.insert(r.index, Arc::new(a));
+                }
+                Err(_) if r.index == idx => {}
+                Err(_) => {
+                    return Err(Error::failed(format!(
+                        "run-step {instance}: input {} failed verification",
+                        r.id
+                    )));
+                }
+            }
+        }
+        let to_run: BTreeSet<usize> = if available.contains_key(&idx) {
+            BTreeSet::new()
+        } else {
+            BTreeSet::from([idx])
+        };
+        let exec = Local.execute(self, &rows, &to_run, available, jobs);
+        records.extend(exec.records);
+        let artifacts = exec
+            .artifacts
+            .into_iter()
+            .map(|(i, a)| (self.graph.instances[i].id.clone(), a))
+            .collect();
+        let record = RunRecord {
+            started_unix_s: 0,
+            jobs,
+            wall_s: t0.elapsed().as_secs_f64(),
+            steps: records,
+            corrupt_entries: vec![],
+        };
+        Ok(RunOutcome {
+            rows,
+            artifacts,
+            record,
+            errors: exec.errors,
+        })
     }
 }

@@ -36,7 +36,11 @@ pub struct PlanRow {
 }
 
 /// Content hash of a data file, or `absent` (optional files may be missing).
-pub fn data_hash(data_dir: &Path, rel: &str, memo: &mut BTreeMap<String, String>) -> Result<String> {
+pub fn data_hash(
+    data_dir: &Path,
+    rel: &str,
+    memo: &mut BTreeMap<String, String>,
+) -> Result<String> {
     if let Some(h) = memo.get(rel) {
         return Ok(h.clone());
     }
@@ -66,9 +70,13 @@ pub fn plan(
     for &i in closure {
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
-        let kind = registry
-            .get(&step.kind)
-            .ok_or_else(|| Error::input(format!("{}: unknown kind '{}'", spec.locate(&step.id), step.kind)))?;
+        let kind = registry.get(&step.kind).ok_or_else(|| {
+            Error::input(format!(
+                "{}: unknown kind '{}'",
+                spec.locate(&step.id),
+                step.kind
+            ))
+        })?;
         let mut data = BTreeMap::new();
         for rel in kind.reads(&step.params, inst.species.as_deref()) {
             let h = data_hash(data_dir, &rel, &mut memo)?;
@@ -77,7 +85,12 @@ pub fn plan(
         let inputs = inst
             .needs
             .iter()
-            .map(|&n| (graph.instances[n].id.clone(), keys.get(&n).cloned().unwrap_or_default()))
+            .map(|&n| {
+                (
+                    graph.instances[n].id.clone(),
+                    keys.get(&n).cloned().unwrap_or_default(),
+                )
+            })
             .collect();
         let parts = KeyParts {
             kind: step.kind.clone(),
@@ -100,7 +113,14 @@ pub fn plan(
                 None => (State::Missing, "never run".to_string()),
             }
         };
-        rows.push(PlanRow { id: inst.id.clone(), state, reason, index: i, parts, key });
+        rows.push(PlanRow {
+            id: inst.id.clone(),
+            state,
+            reason,
+            index: i,
+            parts,
+            key,
+        });
     }
     Ok(rows)
 }

@@ -15,14 +15,19 @@ impl Progress {
     pub fn new(total: usize) -> Progress {
         let bar = (std::io::stderr().is_terminal() && total > 0).then(|| {
             let b = ProgressBar::new(total as u64);
-            if let Ok(style) = ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}") {
+            if let Ok(style) =
+                ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
+            {
                 b.set_style(style);
             }
             // Only steps that take more than a moment are worth a moving bar.
             b.enable_steady_tick(Duration::from_millis(120));
             b
         });
-        Progress { bar, running: Mutex::new(Vec::new()) }
+        Progress {
+            bar,
+            running: Mutex::new(Vec::new()),
+        }
     }
 
     fn show(&self) {

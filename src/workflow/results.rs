@@ -15,7 +15,9 @@ pub fn merge(artifacts: &BTreeMap<String, Arc<Artifact>>) -> Result<Value> {
     for (id, a) in artifacts {
         for (k, v) in &a.results {
             if let Some((other, _)) = flat.insert(k.as_str(), (id.as_str(), v)) {
-                return Err(Error::failed(format!("result key '{k}' is written by both {other} and {id}")));
+                return Err(Error::failed(format!(
+                    "result key '{k}' is written by both {other} and {id}"
+                )));
             }
         }
     }
@@ -24,14 +26,18 @@ pub fn merge(artifacts: &BTreeMap<String, Arc<Artifact>>) -> Result<Value> {
         let parts: Vec<&str> = k.split('.').collect();
         let mut node = &mut root;
         for p in &parts[..parts.len() - 1] {
-            let entry = node.entry(p.to_string()).or_insert_with(|| Value::Object(Map::new()));
-            node = entry
-                .as_object_mut()
-                .ok_or_else(|| Error::failed(format!("result key '{k}' (from {id}) nests under a number")))?;
+            let entry = node
+                .entry(p.to_string())
+                .or_insert_with(|| Value::Object(Map::new()));
+            node = entry.as_object_mut().ok_or_else(|| {
+                Error::failed(format!("result key '{k}' (from {id}) nests under a number"))
+            })?;
         }
         let last = parts[parts.len() - 1];
         if node.contains_key(last) {
-            return Err(Error::failed(format!("result key '{k}' (from {id}) collides with a group")));
+            return Err(Error::failed(format!(
+                "result key '{k}' (from {id}) collides with a group"
+            )));
         }
         node.insert(last.to_string(), v.clone());
     }
@@ -56,7 +62,11 @@ pub fn flatten(v: &Value) -> BTreeMap<String, Value> {
         match v {
             Value::Object(m) => {
                 for (k, x) in m {
-                    let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                    let p = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
                     walk(&p, x, out);
                 }
             }

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use std::sync::mpsc;
 use std::time::Instant;
 
+use super::Engine;
 use super::artifact::Artifact;
 use super::cache::Cache;
 use super::context::StepContext;
@@ -20,7 +21,6 @@ use super::progress::Progress;
 use super::record::{Outcome, StepRecord};
 use super::seed::step_seed;
 use super::spec::Spec;
-use super::Engine;
 use crate::error::Error;
 
 /// What executing a set of steps produced.
@@ -54,11 +54,20 @@ pub fn execute(
     let mut started: BTreeSet<usize> = BTreeSet::new();
     let mut blocked: BTreeSet<usize> = BTreeSet::new();
     let progress = Progress::new(to_run.len());
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build() {
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+    {
         Ok(p) => p,
         Err(e) => {
-            errors.push(Error::failed(format!("cannot start {jobs} worker threads: {e}")));
-            return Execution { artifacts: available, records, errors };
+            errors.push(Error::failed(format!(
+                "cannot start {jobs} worker threads: {e}"
+            )));
+            return Execution {
+                artifacts: available,
+                records,
+                errors,
+            };
         }
     };
     let (tx, rx) = mpsc::channel::<Done>();
@@ -118,7 +127,12 @@ pub fn execute(
                             Ok(a)
                         });
                     let peak_bytes = memory::peak_since(base);
-                    let _ = tx.send(Done { index: i, result, wall_s: t0.elapsed().as_secs_f64(), peak_bytes });
+                    let _ = tx.send(Done {
+                        index: i,
+                        result,
+                        wall_s: t0.elapsed().as_secs_f64(),
+                        peak_bytes,
+                    });
                 });
             }
             if running == 0 {
@@ -128,7 +142,10 @@ pub fn execute(
             running -= 1;
             let inst = &graph.instances[done.index];
             let kind = spec.steps[inst.step].kind.clone();
-            let key = row_of.get(&done.index).map(|r| r.key.clone()).unwrap_or_default();
+            let key = row_of
+                .get(&done.index)
+                .map(|r| r.key.clone())
+                .unwrap_or_default();
             match done.result {
                 Ok(a) => {
                     progress.finish(&inst.id, done.wall_s);
@@ -177,5 +194,9 @@ pub fn execute(
     });
     progress.done();
     records.sort_by(|a, b| a.id.cmp(&b.id));
-    Execution { artifacts: available, records, errors }
+    Execution {
+        artifacts: available,
+        records,
+        errors,
+    }
 }

@@ -45,7 +45,11 @@ impl Resources {
 
 impl Default for Resources {
     fn default() -> Self {
-        Resources { cpus: 1, mem_mb: 2048, time_min: 30 }
+        Resources {
+            cpus: 1,
+            mem_mb: 2048,
+            time_min: 30,
+        }
     }
 }
 
@@ -114,13 +118,49 @@ pub struct Spec {
 }
 
 /// `file:line:col: message` from a serde_yaml error.
+///
+/// An error raised inside a seeded visitor travels out through every enclosing node, and
+/// serde_yaml appends each node's position and path on the way; the *first* position in the
+/// text is the innermost, which is where the user must look.
 fn located(file: &str, e: &serde_yaml::Error) -> Error {
-    let mut msg = e.to_string();
-    if let Some(i) = msg.rfind(" at line ") {
-        msg.truncate(i);
+    let text = e.to_string();
+    let mut inner: Option<(usize, usize)> = None;
+    let mut msg = String::new();
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find(" at line ") {
+        msg.push_str(&rest[..i]);
+        let tail = &rest[i + " at line ".len()..];
+        let digits = |s: &str| {
+            s.chars()
+                .take_while(|c| c.is_ascii_digit())
+                .collect::<String>()
+        };
+        let line = digits(tail);
+        let after = &tail[line.len()..];
+        let (col, after) = match after.strip_prefix(" column ") {
+            Some(a) => {
+                let c = digits(a);
+                let n = c.len();
+                (c, &a[n..])
+            }
+            None => (String::new(), after),
+        };
+        if inner.is_none()
+            && let (Ok(l), Ok(c)) = (line.parse(), col.parse())
+        {
+            inner = Some((l, c));
+        }
+        rest = after;
     }
-    match e.location() {
-        Some(l) => Error::input(format!("{file}:{}:{}: {msg}", l.line(), l.column())),
+    msg.push_str(rest);
+    // "steps[0]: steps[0].params: steps[0].params.bootstrap: invalid type" → keep the last path.
+    let mut parts: Vec<&str> = msg.split(": ").collect();
+    while parts.len() > 2 && !parts[0].contains(' ') && parts[1].starts_with(parts[0]) {
+        parts.remove(0);
+    }
+    let msg = parts.join(": ");
+    match inner.or_else(|| e.location().map(|l| (l.line(), l.column()))) {
+        Some((l, c)) => Error::input(format!("{file}:{l}:{c}: {msg}")),
         None => Error::input(format!("{file}: {msg}")),
     }
 }
@@ -151,7 +191,13 @@ impl Spec {
                 resources: s.resources.unwrap_or_default(),
             });
         }
-        let spec = Spec { file: file.to_string(), text: text.to_string(), seed: raw.seed, data: raw.data, steps };
+        let spec = Spec {
+            file: file.to_string(),
+            text: text.to_string(),
+            seed: raw.seed,
+            data: raw.data,
+            steps,
+        };
         spec.check_cycles()?;
         Ok(spec)
     }
@@ -165,7 +211,9 @@ impl Spec {
             seen: RefCell::new(BTreeSet::new()),
             locate: Some(id.to_string()),
         };
-        match (DocSeed { check: &check }).deserialize(serde_yaml::Deserializer::from_str(&self.text)) {
+        match (DocSeed { check: &check })
+            .deserialize(serde_yaml::Deserializer::from_str(&self.text))
+        {
             Err(e) => match e.location() {
                 Some(l) => format!("{}:{}:{}", self.file, l.line(), l.column()),
                 None => self.file.clone(),
@@ -180,16 +228,31 @@ impl Spec {
 
     /// Step-level cycle check (instance edges follow step edges, so this suffices).
     fn check_cycles(&self) -> Result<()> {
-        let index: BTreeMap<&str, usize> = self.steps.iter().enumerate().map(|(i, s)| (s.id.as_str(), i)).collect();
+        let index: BTreeMap<&str, usize> = self
+            .steps
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.id.as_str(), i))
+            .collect();
         let deps: Vec<Vec<usize>> = self
             .steps
             .iter()
-            .map(|s| s.needs.iter().filter_map(|n| index.get(need_step(n)).copied()).collect())
+            .map(|s| {
+                s.needs
+                    .iter()
+                    .filter_map(|n| index.get(need_step(n)).copied())
+                    .collect()
+            })
             .collect();
         // 0 = unvisited, 1 = on the stack, 2 = done
         let mut state = vec![0u8; self.steps.len()];
         let mut stack: Vec<usize> = Vec::new();
-        fn dfs(v: usize, deps: &[Vec<usize>], state: &mut [u8], stack: &mut Vec<usize>) -> Option<Vec<usize>> {
+        fn dfs(
+            v: usize,
+            deps: &[Vec<usize>],
+            state: &mut [u8],
+            stack: &mut Vec<usize>,
+        ) -> Option<Vec<usize>> {
             state[v] = 1;
             stack.push(v);
             for &w in &deps[v] {
@@ -199,10 +262,10 @@ impl Spec {
                     cycle.push(w);
                     return Some(cycle);
                 }
-                if state[w] == 0 {
-                    if let Some(c) = dfs(w, deps, state, stack) {
-                        return Some(c);
-                    }
+                if state[w] == 0
+                    && let Some(c) = dfs(w, deps, state, stack)
+                {
+                    return Some(c);
                 }
             }
             stack.pop();
@@ -210,10 +273,13 @@ impl Spec {
             None
         }
         for v in 0..self.steps.len() {
-            if state[v] == 0 {
-                if let Some(cycle) = dfs(v, &deps, &mut state, &mut stack) {
+            if state[v] == 0
+                && let Some(cycle) = dfs(v, &deps, &mut state, &mut stack)
+            {
+                {
                     // Print the cycle in dependency order: a needs b needs … needs a.
-                    let names: Vec<&str> = cycle.iter().map(|&i| self.steps[i].id.as_str()).collect();
+                    let names: Vec<&str> =
+                        cycle.iter().map(|&i| self.steps[i].id.as_str()).collect();
                     return Err(Error::input(format!(
                         "{}: dependency cycle: {}",
                         self.locate(names[0]),
@@ -246,7 +312,10 @@ struct DocSeed<'a> {
 
 impl<'de> DeserializeSeed<'de> for DocSeed<'_> {
     type Value = Vec<Value>;
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> std::result::Result<Vec<Value>, D::Error> {
+    fn deserialize<D: de::Deserializer<'de>>(
+        self,
+        d: D,
+    ) -> std::result::Result<Vec<Value>, D::Error> {
         d.deserialize_map(self)
     }
 }
@@ -275,7 +344,10 @@ struct StepsSeed<'a> {
 
 impl<'de> DeserializeSeed<'de> for StepsSeed<'_> {
     type Value = Vec<Value>;
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> std::result::Result<Vec<Value>, D::Error> {
+    fn deserialize<D: de::Deserializer<'de>>(
+        self,
+        d: D,
+    ) -> std::result::Result<Vec<Value>, D::Error> {
         d.deserialize_seq(self)
     }
 }
@@ -287,7 +359,10 @@ impl<'de> Visitor<'de> for StepsSeed<'_> {
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Vec<Value>, A::Error> {
         let mut out = Vec::new();
-        while let Some(p) = seq.next_element_seed(StepSeed { check: self.check, index: out.len() })? {
+        while let Some(p) = seq.next_element_seed(StepSeed {
+            check: self.check,
+            index: out.len(),
+        })? {
             out.push(p);
         }
         Ok(out)
@@ -338,7 +413,9 @@ impl<'de> Visitor<'de> for StepSeed<'_> {
                 }
                 "params" => match kind {
                     Some(kind) if check.locate.is_none() => {
-                        params = Some(map.next_value_seed(ParamsSeed { kind: kind.as_ref() })?);
+                        params = Some(map.next_value_seed(ParamsSeed {
+                            kind: kind.as_ref(),
+                        })?);
                     }
                     _ => {
                         map.next_value::<IgnoredAny>()?;
@@ -370,7 +447,9 @@ impl<'de> DeserializeSeed<'de> for ParamsSeed<'_> {
     type Value = Value;
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
         let mut erased = <dyn erased_serde::Deserializer>::erase(d);
-        self.kind.parse_params(&mut erased).map_err(de::Error::custom)
+        self.kind
+            .parse_params(&mut erased)
+            .map_err(de::Error::custom)
     }
 }
 
@@ -391,9 +470,10 @@ impl<'de> Visitor<'de> for NeedsSeed<'_> {
         f.write_str("a list of step ids")
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<(), A::Error> {
-        while let Some(need) = seq.next_element_seed(NeedSeed { check: self.check })? {
-            let _ = need;
-        }
+        while seq
+            .next_element_seed(NeedSeed { check: self.check })?
+            .is_some()
+        {}
         Ok(())
     }
 }
@@ -407,7 +487,10 @@ impl<'de> DeserializeSeed<'de> for NeedSeed<'_> {
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> std::result::Result<(), D::Error> {
         let need = String::deserialize(d)?;
         if !self.check.ids.contains(need_step(&need)) {
-            return Err(de::Error::custom(format!("needs '{need}', but no step has id '{}'", need_step(&need))));
+            return Err(de::Error::custom(format!(
+                "needs '{need}', but no step has id '{}'",
+                need_step(&need)
+            )));
         }
         Ok(())
     }
