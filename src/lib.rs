@@ -6,9 +6,16 @@
 //! `stats`, `analysis`, `simulate`, `figures`, `report`, and [`cli`], which wires them to the
 //! `buckle` command.
 
+pub mod analysis;
 pub mod cli;
+pub mod dataset;
 pub mod error;
+pub mod figures;
 pub mod pipeline;
+pub mod report;
+pub mod simulate;
+pub mod stats;
+pub mod theory;
 pub mod workflow;
 
 pub use error::{Error, ErrorKind, Result};

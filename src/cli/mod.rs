@@ -3,6 +3,7 @@
 
 mod clean;
 mod dag;
+mod data;
 mod plan;
 pub mod project;
 mod run;
@@ -110,6 +111,24 @@ pub enum Command {
         #[command(flatten)]
         common: Common,
     },
+    /// Generate the synthetic stand-in dataset (deterministic from its seed).
+    Synthesize {
+        /// The generator's specification, with the truth values and their paper sources.
+        #[arg(long, default_value = "data/synthetic.yaml")]
+        spec: PathBuf,
+        /// Where the CSVs, manifest.yaml and truth.json go (written atomically).
+        #[arg(long, default_value = "data")]
+        out: PathBuf,
+    },
+    /// Download the published dataset (Dataverse API), verify checksums, write data/ atomically.
+    Fetch {
+        #[arg(long, default_value = data::DATAVERSE_URL)]
+        url: String,
+        #[arg(long, default_value = data::DATASET_DOI)]
+        doi: String,
+        #[arg(long, default_value = "data")]
+        out: PathBuf,
+    },
     /// Remove the cache.
     Clean {
         #[command(flatten)]
@@ -161,5 +180,7 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
         Command::Dag { format, common } => dag::dag(app, &common, format),
         Command::Verify { bless, common } => verify::verify(app, &common, bless),
         Command::Clean { common } => clean::clean(&common),
+        Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
+        Command::Fetch { url, doi, out } => data::fetch_cmd(&url, &doi, &out),
     }
 }

@@ -1,19 +1,42 @@
 //! The paper's pipeline: every step kind that `workflow.yaml` may name, and the environment
-//! (the validated dataset) that steps read.
+//! (the validated dataset) that steps read. One file per concern; each kind is a thin typed
+//! wrapper that calls the science modules and names its results by the results contract.
+
+mod bending;
+mod buckling;
+mod calibration;
+mod data;
+mod errors;
+mod forces;
+mod theory;
+mod truth;
 
 use std::any::Any;
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::error::Result;
+use crate::dataset::{Dataset, load_dataset};
+use crate::error::{Error, Result};
 use crate::workflow::Registry;
+
+pub use data::{dataset, species_data};
 
 /// All step kinds of the paper.
 pub fn registry() -> Registry {
-    Registry::default()
+    let mut r = Registry::default();
+    r.register::<theory::CriticalActivity>()
+        .register::<truth::Truth>()
+        .register::<calibration::Calibration>()
+        .register::<bending::BendingModuli>()
+        .register::<bending::Comparison>()
+        .register::<buckling::BucklingLogistic>()
+        .register::<buckling::VelocityLogistic>()
+        .register::<forces::ActiveForceStep>();
+    r
 }
 
-/// What steps may read besides their inputs.
-pub fn environment(_data_dir: &Path) -> Result<Arc<dyn Any + Send + Sync>> {
-    Ok(Arc::new(()))
+/// The validated dataset: every defect is refused here, before any step runs (exit 2).
+pub fn environment(data_dir: &Path) -> Result<Arc<dyn Any + Send + Sync>> {
+    let data: Dataset = load_dataset(data_dir).map_err(|e| Error::input(e.to_string()))?;
+    Ok(Arc::new(data))
 }

@@ -4,7 +4,6 @@
 //! cache key) and only the upstream artifacts it `needs`.
 
 use std::any::Any;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -22,7 +21,8 @@ pub struct StepContext {
     pub seed: [u8; 32],
     pub data_dir: PathBuf,
     pub(crate) reads: Vec<String>,
-    pub(crate) inputs: BTreeMap<String, Arc<Artifact>>,
+    /// In the order of `needs` (fan-ins in manifest species order).
+    pub(crate) inputs: Vec<(String, Arc<Artifact>)>,
     pub(crate) env: Arc<dyn Any + Send + Sync>,
 }
 
@@ -39,7 +39,7 @@ impl StepContext {
             seed: super::seed::step_seed(0, instance),
             data_dir: PathBuf::from("data"),
             reads: vec![],
-            inputs: BTreeMap::new(),
+            inputs: Vec::new(),
             env,
         }
     }
@@ -80,16 +80,22 @@ impl StepContext {
     }
 
     fn find(&self, step: &str) -> Option<(&String, &Arc<Artifact>)> {
-        if let Some(kv) = self.inputs.get_key_value(step) {
+        let get = |id: &str| {
+            self.inputs
+                .iter()
+                .find(|(k, _)| k == id)
+                .map(|(k, a)| (k, a))
+        };
+        if let Some(kv) = get(step) {
             return Some(kv);
         }
         let sp = self.species.as_deref()?;
-        self.inputs.get_key_value(&format!("{step}/{sp}"))
+        get(&format!("{step}/{sp}"))
     }
 
-    /// Instance ids of all inputs, sorted.
+    /// Instance ids of all inputs, in `needs` order.
     pub fn input_ids(&self) -> Vec<&str> {
-        self.inputs.keys().map(String::as_str).collect()
+        self.inputs.iter().map(|(k, _)| k.as_str()).collect()
     }
 
     /// The raw artifact of an input (for its tables).

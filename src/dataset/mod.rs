@@ -1,0 +1,28 @@
+//! The dataset: its schema, loading and validation, the synthetic stand-in generator, and the
+//! download of the published data (`../shared/DESIGN.md`, "Data").
+//!
+//! Everything an analysis step reads comes through [`load_dataset`], which refuses malformed
+//! input with the file, line and column of each defect.
+
+// Units are part of the names (`weight_nN`, `bending_modulus_Jm`), as the project's style asks.
+#![allow(non_snake_case)]
+
+pub mod csv;
+pub mod error;
+pub mod fetch;
+pub mod hash;
+pub mod load;
+pub mod manifest;
+pub mod rows;
+pub mod schema;
+pub mod synth;
+pub mod validate;
+pub mod weights;
+
+pub use csv::MAX_ISSUES_PER_FILE;
+pub use error::{DataIssue, DatasetError};
+pub use fetch::{FetchProgress, FetchedFile, fetch, fetch_with_progress};
+pub use hash::data_file_hashes;
+pub use load::{Dataset, load_dataset};
+pub use manifest::{Manifest, Source, SourceKind};
+pub use synth::{SyntheticTruth, synthesize};

@@ -1,0 +1,19 @@
+//! Access to the validated dataset from inside a step, limited to what the step declared.
+
+use crate::dataset::Dataset;
+use crate::dataset::schema::SpeciesData;
+use crate::error::{Error, Result};
+use crate::workflow::StepContext;
+
+/// The dataset of this run.
+pub fn dataset(ctx: &StepContext) -> Result<&Dataset> {
+    ctx.env::<Dataset>()
+}
+
+/// The measurements of the step's species.
+pub fn species_data(ctx: &StepContext) -> Result<&SpeciesData> {
+    let id = ctx.species()?;
+    dataset(ctx)?
+        .species(id)
+        .ok_or_else(|| Error::input(format!("{}: species '{id}' has no data", ctx.instance)))
+}

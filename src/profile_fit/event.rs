@@ -1,0 +1,424 @@
+//! Fitting one buckling event end to end, and many in parallel: per-frame fits, outlier
+//! rejection, the global fit started from the per-frame results, the bootstrap error and the
+//! physical parameters f = Γ·B/L³ and η = t₀·B/L⁴ with the species' median bending modulus.
+//!
+//! Bootstrap (Methods: "repeating the fit 20 times with randomly chosen subsets of the time
+//! steps"): frames are resampled with replacement (Efron 1979) as integer weights on the frame
+//! residuals, each replicate re-minimised from the full-data optimum. Intervals are
+//! exp(ln x̂ ± z·sd(ln x*)) — with 20 replicates a percentile interval would just be the range.
+//! Replicates with fewer than two distinct frames cannot fix a clock and are redrawn.
+
+use super::ProfileFitError;
+use super::contour::{EventContours, PreparedFrame, prepare_frame};
+use super::frame_fit::{FrameFit, grid_search, outliers, point_distances, refine_frame};
+use super::global_fit::{GlobalProblem, frame_fraction, start_from_frames};
+use super::model::ProfileModel;
+use super::procrustes::Alignment;
+use crate::theory::critical_gamma;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Settings of the fit.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FitOptions {
+    pub bootstrap_replicates: usize,
+    /// Fewer frames are refused (two fix the clock exactly, leaving nothing to bootstrap).
+    pub min_frames: usize,
+    pub min_points: usize,
+    /// Allowed relative difference between the measured polyline length and L.
+    pub length_tolerance: f64,
+    /// Outlier threshold in robust standard deviations (see `frame_fit::outliers`).
+    pub outlier_sigmas: f64,
+    pub frame_iters: u64,
+    pub global_iters: u64,
+    /// Normal quantile of the intervals (1.96: 95%).
+    pub interval_z: f64,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            bootstrap_replicates: 20,
+            min_frames: 3,
+            min_points: 5,
+            length_tolerance: 0.25,
+            outlier_sigmas: 6.0,
+            frame_iters: 200,
+            global_iters: 600,
+            interval_z: 1.96,
+        }
+    }
+}
+
+/// A bootstrap interval [lo, hi] around the estimate.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Interval {
+    pub fn contains(&self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+}
+
+/// The best-fit theoretical contour of one frame in measured coordinates (figure 4a, red).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FrameOverlay {
+    pub frame: u32,
+    pub time_s: f64,
+    /// Head first, at the n + 1 segment ends of the model.
+    pub points_um: Vec<[f64; 2]>,
+}
+
+/// The result for one event.
+#[allow(non_snake_case)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EventFit {
+    pub event: String,
+    pub length_um: f64,
+    pub bending_modulus_Jm: f64,
+    pub n_frames: usize,
+    pub n_points: usize,
+    pub n_outliers: usize,
+    pub gamma: f64,
+    pub gamma_interval: Interval,
+    pub critical_length_um: f64,
+    pub critical_length_interval: Interval,
+    pub t0_s: f64,
+    pub t0_interval: Interval,
+    pub active_force_nN_per_um: f64,
+    pub active_force_interval: Interval,
+    pub friction_nNs_per_um2: f64,
+    pub friction_interval: Interval,
+    /// Time from first contact to a head angle of 90° (may extrapolate past the last frame).
+    pub time_to_90_s: f64,
+    /// Simulation time at first contact, units of t₀, in the library's convention (solver
+    /// start = 0 at its initial head angle).
+    pub contact_sim_time: f64,
+    /// Bootstrap standard deviations of ln Γ and ln t₀.
+    pub ln_gamma_sd: f64,
+    pub ln_t0_sd: f64,
+    pub alignment: Alignment,
+    /// Summed mean-square distance over frames (µm²) and its per-frame root mean.
+    pub residual_um2: f64,
+    pub rms_distance_um: f64,
+    pub bootstrap_replicates: usize,
+    /// The optimum sits on the library's Γ range boundary: the interval is one-sided there.
+    pub at_library_edge: bool,
+    pub frames: Vec<FrameFit>,
+    pub overlays: Vec<FrameOverlay>,
+}
+
+/// One event to fit: its contours and its filament length (from buckling.csv).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EventInput {
+    pub contours: EventContours,
+    pub length_um: f64,
+}
+
+// Unit factors at the boundary: 1 N/m = 1e3 nN/µm, 1 N·s/m² = 1e-3 nN·s/µm².
+const N_PER_M_IN_NN_PER_UM: f64 = 1.0e3;
+const NS_PER_M2_IN_NNS_PER_UM2: f64 = 1.0e-3;
+const UM_IN_M: f64 = 1.0e-6;
+
+/// f = Γ B / L³ in nN/µm.
+#[allow(non_snake_case)]
+pub fn active_force_from_gamma(gamma: f64, length_um: f64, bending_modulus_Jm: f64) -> f64 {
+    gamma * bending_modulus_Jm / (length_um * UM_IN_M).powi(3) * N_PER_M_IN_NN_PER_UM
+}
+
+/// η = t₀ B / L⁴ in nN·s/µm².
+#[allow(non_snake_case)]
+pub fn friction_from_time_scale(t0_s: f64, length_um: f64, bending_modulus_Jm: f64) -> f64 {
+    t0_s * bending_modulus_Jm / (length_um * UM_IN_M).powi(4) * NS_PER_M2_IN_NNS_PER_UM2
+}
+
+fn sd(xs: &[f64]) -> f64 {
+    let n = xs.len() as f64;
+    if xs.len() < 2 {
+        return f64::INFINITY;
+    }
+    let m = xs.iter().sum::<f64>() / n;
+    (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
+
+fn log_interval(x: f64, sd_ln: f64, z: f64) -> Interval {
+    Interval {
+        lo: x * (-z * sd_ln).exp(),
+        hi: x * (z * sd_ln).exp(),
+    }
+}
+
+fn validate(
+    contours: &EventContours,
+    length_um: f64,
+    bending_modulus_jm: f64,
+    o: &FitOptions,
+) -> Result<(), ProfileFitError> {
+    let ev = &contours.event;
+    for (name, x) in [("length_um", length_um), ("bending_modulus_Jm", bending_modulus_jm)] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(ProfileFitError::InvalidInput {
+                what: "fit_event",
+                why: format!("event {ev}: {name} = {x} must be positive and finite"),
+            });
+        }
+    }
+    if contours.frames.len() < o.min_frames.max(2) {
+        return Err(ProfileFitError::TooFewFrames {
+            event: ev.clone(),
+            n_frames: contours.frames.len(),
+            min_frames: o.min_frames.max(2),
+        });
+    }
+    for pair in contours.frames.windows(2) {
+        if !(pair[1].time_s > pair[0].time_s) {
+            return Err(ProfileFitError::BadContours {
+                event: ev.clone(),
+                why: format!("frame {} is not later than frame {}", pair[1].frame, pair[0].frame),
+            });
+        }
+    }
+    for f in &contours.frames {
+        if f.points_um.len() < o.min_points.max(3) {
+            return Err(ProfileFitError::TooFewPoints {
+                event: ev.clone(),
+                frame: f.frame,
+                n_points: f.points_um.len(),
+                min_points: o.min_points.max(3),
+            });
+        }
+        if !(f.time_s.is_finite() && f.points_um.iter().flatten().all(|x| x.is_finite())) {
+            return Err(ProfileFitError::BadContours {
+                event: ev.clone(),
+                why: format!("frame {}: non-finite value", f.frame),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Fits one event (see the module doc). `rng` drives only the bootstrap resampling.
+#[allow(non_snake_case)]
+pub fn fit_event(
+    model: &ProfileModel,
+    contours: &EventContours,
+    length_um: f64,
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+) -> Result<EventFit, ProfileFitError> {
+    validate(contours, length_um, bending_modulus_Jm, options)?;
+    let ev = contours.event.as_str();
+    let gc = critical_gamma()?;
+    // Centre all points on their mean: the closed-form alignment then works with moments of
+    // size ~L² instead of (field + L)², keeping cancellation harmless.
+    let count = contours.frames.iter().map(|f| f.points_um.len()).sum::<usize>() as f64;
+    let offset = contours.frames.iter().flat_map(|f| &f.points_um).fold([0.0, 0.0], |a, p| {
+        [a[0] + p[0] / count, a[1] + p[1] / count]
+    });
+    let prepare = |f: &super::contour::MeasuredFrame, keep: &[bool]| {
+        let p = prepare_frame(f, offset, keep).ok_or_else(|| ProfileFitError::TooFewPoints {
+            event: ev.to_string(),
+            frame: f.frame,
+            n_points: keep.iter().filter(|k| **k).count(),
+            min_points: options.min_points,
+        })?;
+        let rel = (p.contour_um / length_um - 1.0).abs();
+        if rel > options.length_tolerance {
+            return Err(ProfileFitError::LengthMismatch {
+                event: ev.to_string(),
+                frame: f.frame,
+                contour_um: p.contour_um,
+                length_um,
+                tolerance_percent: 100.0 * options.length_tolerance,
+            });
+        }
+        Ok(p)
+    };
+    let mut prepared: Vec<PreparedFrame> = contours
+        .frames
+        .iter()
+        .map(|f| prepare(f, &vec![true; f.points_um.len()]))
+        .collect::<Result<_, _>>()?;
+
+    // Per-frame grid search; the event's handedness is the one with the smaller summed
+    // grid residual (one reflection for the whole event: the filament buckles to one side).
+    let grids: Vec<[(f64, f64, f64); 2]> = prepared
+        .iter()
+        .map(|f| grid_search(model, f, length_um))
+        .collect();
+    let total = |h: usize| grids.iter().map(|g| g[h].2).sum::<f64>();
+    let mirrored = total(1) < total(0);
+    let h = usize::from(mirrored);
+
+    // Refine each frame, reject outlier points against it, and refine again if any went.
+    let mut n_outliers = 0;
+    let mut frame_fits = Vec::with_capacity(prepared.len());
+    for (k, (frame, grid)) in contours.frames.iter().zip(&grids).enumerate() {
+        let start = (grid[h].0, grid[h].1);
+        let mut fit = refine_frame(model, &prepared[k], length_um, mirrored, start, gc, options.frame_iters)?;
+        let lg = fit.gamma.ln();
+        let d = point_distances(model, &prepared[k], length_um, lg, fit.time_fraction, &fit.alignment)?;
+        let bad = outliers(&d, options.outlier_sigmas, length_um);
+        if !bad.is_empty() {
+            let mut keep = vec![true; frame.points_um.len()];
+            for j in &bad {
+                keep[prepared[k].index[*j]] = false;
+            }
+            n_outliers += bad.len();
+            prepared[k] = prepare(frame, &keep)?;
+            fit = refine_frame(model, &prepared[k], length_um, mirrored, (lg, fit.time_fraction), gc, options.frame_iters)?;
+        }
+        frame_fits.push(fit);
+    }
+
+    // Global fit from the per-frame averages.
+    let starts: Vec<(f64, f64, f64)> = frame_fits
+        .iter()
+        .map(|f| (f.gamma.ln(), f.time_fraction, f.time_s))
+        .collect();
+    let x0 = start_from_frames(&starts);
+    let problem = GlobalProblem {
+        model,
+        frames: &prepared,
+        length_um,
+        mirrored,
+    };
+    let ones = vec![1.0; prepared.len()];
+    let (x, _) = problem.minimise(&x0, &ones, options.global_iters, ev)?;
+    if x[2] >= 1.0 {
+        return Err(ProfileFitError::BeyondLibrary {
+            event: ev.to_string(),
+            contact_fraction: x[2],
+        });
+    }
+    let alignment = problem.alignment(&x, &ones)?;
+
+    // Bootstrap over frames.
+    let n = prepared.len();
+    let mut reps: Vec<[f64; 3]> = Vec::with_capacity(options.bootstrap_replicates);
+    for _ in 0..options.bootstrap_replicates {
+        let mut weights = vec![0.0; n];
+        let mut drawn = false;
+        for _attempt in 0..1000 {
+            weights.iter_mut().for_each(|w| *w = 0.0);
+            for _ in 0..n {
+                weights[rng.random_range(0..n)] += 1.0;
+            }
+            if weights.iter().filter(|w| **w > 0.0).count() >= 2 {
+                drawn = true;
+                break;
+            }
+        }
+        if !drawn {
+            return Err(ProfileFitError::FitFailed {
+                event: ev.to_string(),
+                why: "no bootstrap sample with two distinct frames".into(),
+            });
+        }
+        reps.push(problem.minimise(&x, &weights, options.global_iters, ev)?.0);
+    }
+
+    let ln_gamma = x[0];
+    let gamma = ln_gamma.exp();
+    let tau90 = x[1].exp();
+    let t0 = tau90 / model.time_to_90(ln_gamma);
+    let ln_t0 = |r: &[f64; 3]| r[1] - model.time_to_90(r[0]).ln();
+    let lg_reps: Vec<f64> = reps.iter().map(|r| r[0]).collect();
+    let lt_reps: Vec<f64> = reps.iter().map(ln_t0).collect();
+    let ttn_reps: Vec<f64> = reps.iter().map(|r| ((1.0 - r[2]) * r[1].exp()).max(f64::MIN_POSITIVE).ln()).collect();
+    let (sd_g, sd_t) = (sd(&lg_reps), sd(&lt_reps));
+    let _ = sd(&ttn_reps);
+    let z = options.interval_z;
+    let (lo, hi) = model.ln_gamma_range();
+    let edge_tol = 1e-3 * (hi - lo);
+    let lc = length_um * (gc / gamma).cbrt();
+    let gamma_interval = log_interval(gamma, sd_g, z);
+    let f = active_force_from_gamma(gamma, length_um, bending_modulus_Jm);
+    let eta = friction_from_time_scale(t0, length_um, bending_modulus_Jm);
+
+    // Overlays: the global model in measured coordinates, frame by frame.
+    let mut overlays = Vec::with_capacity(n);
+    let mut residual = 0.0;
+    for (frame, p) in contours.frames.iter().zip(&prepared) {
+        let u = frame_fraction(&x, frame.time_s);
+        let verts = model.contour(ln_gamma, u)?;
+        let points_um = verts
+            .iter()
+            .map(|q| {
+                let r = alignment.apply([length_um * q[0], length_um * q[1]]);
+                [r[0] + offset[0], r[1] + offset[1]]
+            })
+            .collect();
+        overlays.push(FrameOverlay {
+            frame: frame.frame,
+            time_s: frame.time_s,
+            points_um,
+        });
+        let d = point_distances(model, p, length_um, ln_gamma, u, &alignment)?;
+        residual += d.iter().zip(&p.w).map(|(d, w)| w * d * d).sum::<f64>();
+    }
+    let mut alignment_out = alignment;
+    alignment_out.translation_um = [
+        alignment.translation_um[0] + offset[0],
+        alignment.translation_um[1] + offset[1],
+    ];
+    alignment_out.residual = residual;
+    Ok(EventFit {
+        event: ev.to_string(),
+        length_um,
+        bending_modulus_Jm,
+        n_frames: n,
+        n_points: prepared.iter().map(|p| p.points.len()).sum(),
+        n_outliers,
+        gamma,
+        gamma_interval,
+        critical_length_um: lc,
+        critical_length_interval: Interval {
+            lo: length_um * (gc / gamma_interval.hi).cbrt(),
+            hi: length_um * (gc / gamma_interval.lo).cbrt(),
+        },
+        t0_s: t0,
+        t0_interval: log_interval(t0, sd_t, z),
+        active_force_nN_per_um: f,
+        active_force_interval: log_interval(f, sd_g, z),
+        friction_nNs_per_um2: eta,
+        friction_interval: log_interval(eta, sd_t, z),
+        time_to_90_s: (1.0 - x[2]) * tau90,
+        contact_sim_time: x[2] * model.time_to_90(ln_gamma),
+        ln_gamma_sd: sd_g,
+        ln_t0_sd: sd_t,
+        alignment: alignment_out,
+        residual_um2: residual,
+        rms_distance_um: (residual / n as f64).sqrt(),
+        bootstrap_replicates: reps.len(),
+        at_library_edge: ln_gamma <= lo + edge_tol || ln_gamma >= hi - edge_tol,
+        frames: frame_fits,
+        overlays,
+    })
+}
+
+/// Fits many events in parallel. Event k's bootstrap uses `ChaCha8Rng::seed_from_u64(seed)`
+/// on stream k, so results do not depend on the thread count; results are in input order.
+#[allow(non_snake_case)]
+pub fn fit_events(
+    model: &ProfileModel,
+    events: &[EventInput],
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+    seed: u64,
+) -> Vec<Result<EventFit, ProfileFitError>> {
+    events
+        .par_iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(k as u64);
+            fit_event(model, &e.contours, e.length_um, bending_modulus_Jm, options, &mut rng)
+        })
+        .collect()
+}

@@ -1,0 +1,205 @@
+//! The per-frame fit (Methods: "First the theoretical profile with the smallest mean square
+//! distance is determined individually for each frame … with simulation time, L_c, rotation,
+//! and translation as free parameters"): a grid search over every library snapshot, refined by
+//! Nelder–Mead in (ln Γ, u) on the interpolated model, rotation and translation in closed form.
+//! Also the robust rejection of outlier points against the per-frame fit.
+
+use super::ProfileFitError;
+use super::contour::PreparedFrame;
+use super::minimise::nelder_mead;
+use super::model::{ProfileModel, penalty, sample_contour};
+use super::procrustes::{Alignment, Moments};
+
+/// The best theoretical profile for one frame on its own.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FrameFit {
+    pub frame: u32,
+    pub time_s: f64,
+    pub gamma: f64,
+    pub critical_length_um: f64,
+    /// Fraction of the time to 90° head angle, u = t/t₉₀(Γ).
+    pub time_fraction: f64,
+    /// Simulation time in units of t₀ at this Γ.
+    pub sim_time: f64,
+    pub head_angle_rad: f64,
+    pub alignment: Alignment,
+    /// Mean square distance ∫ d² ds / L (µm²).
+    pub residual_um2: f64,
+    pub n_points: usize,
+}
+
+/// Accumulates the moments of one frame against the model contour at (ln Γ, u).
+pub(crate) fn add_frame_moments(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+    ln_gamma: f64,
+    u: f64,
+    weight: f64,
+    moments: &mut Moments,
+    buf: &mut Vec<[f64; 2]>,
+) -> Result<(), ProfileFitError> {
+    let vertices = model.contour(ln_gamma, u)?;
+    sample_contour(&vertices, &frame.s, length_um, buf);
+    for ((p, q), w) in frame.points.iter().zip(buf.iter()).zip(&frame.w) {
+        moments.add(weight * w, *p, *q);
+    }
+    Ok(())
+}
+
+/// Best (ln Γ, u, residual) over the library snapshots, for each handedness [plain, mirrored].
+pub(crate) fn grid_search(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+) -> [(f64, f64, f64); 2] {
+    let mut best = [(0.0, 0.0, f64::INFINITY); 2];
+    let mut buf = Vec::with_capacity(frame.s.len());
+    for (lg, u, vertices) in model.nodes() {
+        sample_contour(&vertices, &frame.s, length_um, &mut buf);
+        let mut m = Moments::default();
+        for ((p, q), w) in frame.points.iter().zip(&buf).zip(&frame.w) {
+            m.add(*w, *p, *q);
+        }
+        for (h, slot) in best.iter_mut().enumerate() {
+            let r = m.solve(h == 1).residual;
+            if r < slot.2 {
+                *slot = (lg, u, r);
+            }
+        }
+    }
+    best
+}
+
+/// Frame cost at x = (ln Γ, u) with the box penalty of `model::penalty`.
+fn frame_cost(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+    mirrored: bool,
+    x: &[f64],
+) -> f64 {
+    let (lo, hi) = model.ln_gamma_range();
+    let mut m = Moments::default();
+    let mut buf = Vec::new();
+    if add_frame_moments(model, frame, length_um, x[0], x[1], 1.0, &mut m, &mut buf).is_err() {
+        return f64::INFINITY;
+    }
+    let base = m.solve(mirrored).residual;
+    let excess = (lo - x[0]).max(0.0) + (x[0] - hi).max(0.0) + (-x[1]).max(0.0) + (x[1] - 1.0).max(0.0);
+    base + penalty(excess, base)
+}
+
+/// Refines the grid optimum of one frame; Γ and u are clamped into the library box.
+pub(crate) fn refine_frame(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+    mirrored: bool,
+    start: (f64, f64),
+    critical_gamma: f64,
+    max_iters: u64,
+) -> Result<FrameFit, ProfileFitError> {
+    let (dg, du) = model.local_steps(start.0);
+    let (x, _) = nelder_mead(
+        |x| frame_cost(model, frame, length_um, mirrored, x),
+        &[start.0, start.1],
+        &[0.5 * dg, 0.5 * du],
+        max_iters,
+    )
+    .map_err(|why| ProfileFitError::FitFailed {
+        event: format!("frame {}", frame.frame),
+        why,
+    })?;
+    let (lo, hi) = model.ln_gamma_range();
+    let (lg, u) = (x[0].clamp(lo, hi), x[1].clamp(0.0, 1.0));
+    let mut m = Moments::default();
+    let mut buf = Vec::new();
+    add_frame_moments(model, frame, length_um, lg, u, 1.0, &mut m, &mut buf)?;
+    let alignment = m.solve(mirrored);
+    let gamma = lg.exp();
+    Ok(FrameFit {
+        frame: frame.frame,
+        time_s: frame.time_s,
+        gamma,
+        critical_length_um: length_um * (critical_gamma / gamma).cbrt(),
+        time_fraction: u,
+        sim_time: u * model.time_to_90(lg),
+        head_angle_rad: model.head_angle(lg, u)?,
+        residual_um2: alignment.residual,
+        alignment,
+        n_points: frame.points.len(),
+    })
+}
+
+/// Distances of the frame's points to the placed model contour (µm).
+pub(crate) fn point_distances(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+    ln_gamma: f64,
+    u: f64,
+    alignment: &Alignment,
+) -> Result<Vec<f64>, ProfileFitError> {
+    let vertices = model.contour(ln_gamma, u)?;
+    let mut buf = Vec::new();
+    sample_contour(&vertices, &frame.s, length_um, &mut buf);
+    Ok(frame
+        .points
+        .iter()
+        .zip(&buf)
+        .map(|(p, q)| {
+            let r = alignment.apply(*q);
+            (p[0] - r[0]).hypot(p[1] - r[1])
+        })
+        .collect())
+}
+
+/// Points farther than `k` robust standard deviations from the fit, where σ̂ = median(d)/√(2 ln 2)
+/// (the median of a Rayleigh distance for isotropic Gaussian noise of σ per coordinate), with a
+/// floor of 1e-3·L so noise-free data keep points that merely carry model error. At most 10% of
+/// a frame is rejected: beyond that the frame disagrees with the model as a whole, which is for
+/// the residual, not the outlier filter, to show. Returns indices into `distances`.
+pub(crate) fn outliers(distances: &[f64], k: f64, length_um: f64) -> Vec<usize> {
+    if distances.len() < 5 {
+        return Vec::new();
+    }
+    let mut sorted = distances.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let sigma = median / (2.0 * std::f64::consts::LN_2).sqrt();
+    let threshold = (k * sigma).max(1e-3 * length_um);
+    let out: Vec<usize> = (0..distances.len())
+        .filter(|&j| distances[j] > threshold)
+        .collect();
+    if out.len() * 10 > distances.len() {
+        Vec::new()
+    } else {
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rayleigh-distributed distances (deterministic quantiles) with two planted 20σ points:
+    /// exactly those two are flagged; a frame with 20% far points flags none.
+    #[test]
+    fn outlier_rule() {
+        let m = 100;
+        let mut d: Vec<f64> = (0..m)
+            .map(|j| {
+                let p = (j as f64 + 0.5) / m as f64;
+                0.2 * (-2.0 * (1.0 - p).ln()).sqrt()
+            })
+            .collect();
+        d[10] = 4.0;
+        d[50] = 5.0;
+        assert_eq!(outliers(&d, 6.0, 100.0), vec![10, 50]);
+        for x in d.iter_mut().take(20) {
+            *x = 9.0;
+        }
+        assert!(outliers(&d, 6.0, 100.0).is_empty());
+    }
+}

@@ -1,0 +1,230 @@
+//! The continuous theoretical contour c(s; Γ, u) the fit needs, built from the discrete
+//! profile library (Methods, "Numerics and fitting": "linearly interpolated in s and t").
+//!
+//! Time is measured as the fraction u = t / t₉₀(Γ) of the time to a head angle of 90°, so
+//! every library entry spans u ∈ [0, 1] and all entries agree at u = 1 (head angle 90°).
+//! Between two library activities Γ_i < Γ < Γ_{i+1}, φ(s) is blended linearly in ln Γ at the
+//! same u, and ln t₉₀ is interpolated linearly in ln Γ. Within an entry, φ is linear in t
+//! between snapshots (`ProfileLibrary::profile`) and the contour x(s) is the piecewise-linear
+//! polyline through the segment ends (`contour_xy`), so it is linear in s as well.
+//! Outside [Γ_min, Γ_max] and u ∈ [0, 1] the model is clamped; the minimisers add a penalty
+//! there (see `penalty`).
+
+use super::ProfileFitError;
+use crate::theory::sweep::{ProfileLibrary, contour_xy};
+
+/// The profile library, sorted by Γ, with the interpolation of the module doc.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProfileModel {
+    library: ProfileLibrary,
+    ln_gamma: Vec<f64>,
+    ln_t90: Vec<f64>,
+}
+
+impl ProfileModel {
+    /// Checks the library (≥ 2 entries, distinct Γ, ≥ 2 snapshots each, finite) and sorts it.
+    pub fn new(library: &ProfileLibrary) -> Result<Self, ProfileFitError> {
+        let mut library = library.clone();
+        if library.entries.len() < 2 {
+            return Err(ProfileFitError::BadLibrary(format!(
+                "{} entries; interpolation in Γ needs at least 2",
+                library.entries.len()
+            )));
+        }
+        library
+            .entries
+            .sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+        for e in &library.entries {
+            let ok = e.gamma.is_finite()
+                && e.gamma > 0.0
+                && e.times.len() >= 2
+                && e.profiles.len() == e.times.len()
+                && e.profiles.iter().all(|p| p.len() == library.n)
+                && e.profiles.iter().flatten().all(|x| x.is_finite())
+                && e.times.windows(2).all(|w| w[1] > w[0])
+                && e.times[0] >= 0.0;
+            if !ok {
+                return Err(ProfileFitError::BadLibrary(format!(
+                    "entry Γ = {} has inconsistent or non-finite snapshots",
+                    e.gamma
+                )));
+            }
+        }
+        let ln_gamma: Vec<f64> = library.entries.iter().map(|e| e.gamma.ln()).collect();
+        if ln_gamma.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(ProfileFitError::BadLibrary("repeated Γ".into()));
+        }
+        let ln_t90 = library
+            .entries
+            .iter()
+            .map(|e| e.times[e.times.len() - 1].ln())
+            .collect();
+        Ok(ProfileModel {
+            library,
+            ln_gamma,
+            ln_t90,
+        })
+    }
+
+    pub fn library(&self) -> &ProfileLibrary {
+        &self.library
+    }
+
+    /// Segments n of the library profiles.
+    pub fn segments(&self) -> usize {
+        self.library.n
+    }
+
+    /// (ln Γ_min, ln Γ_max).
+    pub fn ln_gamma_range(&self) -> (f64, f64) {
+        (self.ln_gamma[0], self.ln_gamma[self.ln_gamma.len() - 1])
+    }
+
+    /// Index i and weight w ∈ [0,1] such that ln Γ = (1−w) ln Γ_i + w ln Γ_{i+1} (clamped).
+    fn locate(&self, ln_gamma: f64) -> (usize, f64) {
+        let (lo, hi) = self.ln_gamma_range();
+        let x = ln_gamma.clamp(lo, hi);
+        let i = self
+            .ln_gamma
+            .partition_point(|&g| g <= x)
+            .saturating_sub(1)
+            .min(self.ln_gamma.len() - 2);
+        let w = (x - self.ln_gamma[i]) / (self.ln_gamma[i + 1] - self.ln_gamma[i]);
+        (i, w.clamp(0.0, 1.0))
+    }
+
+    /// t₉₀(Γ) in units of t₀ (log–log interpolation).
+    pub fn time_to_90(&self, ln_gamma: f64) -> f64 {
+        let (i, w) = self.locate(ln_gamma);
+        ((1.0 - w) * self.ln_t90[i] + w * self.ln_t90[i + 1]).exp()
+    }
+
+    /// φ at the n midpoints for (ln Γ, u), u clamped to [0, 1].
+    pub fn phi(&self, ln_gamma: f64, u: f64) -> Result<Vec<f64>, ProfileFitError> {
+        let (i, w) = self.locate(ln_gamma);
+        let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+        let t90 = |k: usize| self.ln_t90[k].exp();
+        let a = self.library.profile(i, u * t90(i))?;
+        if w == 0.0 {
+            return Ok(a.phi);
+        }
+        let b = self.library.profile(i + 1, u * t90(i + 1))?;
+        Ok(a
+            .phi
+            .iter()
+            .zip(&b.phi)
+            .map(|(x, y)| (1.0 - w) * x + w * y)
+            .collect())
+    }
+
+    /// The contour (units of L, head at the origin, initial direction +x) at the segment ends.
+    pub fn contour(&self, ln_gamma: f64, u: f64) -> Result<Vec<[f64; 2]>, ProfileFitError> {
+        Ok(contour_xy(&self.phi(ln_gamma, u)?))
+    }
+
+    /// Head angle φ(s = 0) at (ln Γ, u), by the same second-order extrapolation from the first
+    /// two midpoints as the Kirchhoff solver, (9φ₀ − φ₁)/8.
+    pub fn head_angle(&self, ln_gamma: f64, u: f64) -> Result<f64, ProfileFitError> {
+        let phi = self.phi(ln_gamma, u)?;
+        Ok(match phi.len() {
+            0 => 0.0,
+            1 => phi[0],
+            _ => (9.0 * phi[0] - phi[1]) / 8.0,
+        })
+    }
+
+    /// The library nodes (ln Γ_i, u_k, contour) used by the per-frame grid search.
+    pub(crate) fn nodes(&self) -> impl Iterator<Item = (f64, f64, Vec<[f64; 2]>)> + '_ {
+        self.library.entries.iter().enumerate().flat_map(move |(i, e)| {
+            let t90 = e.times[e.times.len() - 1];
+            e.times
+                .iter()
+                .zip(&e.profiles)
+                .map(move |(t, p)| (self.ln_gamma[i], t / t90, contour_xy(p)))
+        })
+    }
+
+    /// Spacing of the library in ln Γ around `ln_gamma` and in u (for initial simplices).
+    pub(crate) fn local_steps(&self, ln_gamma: f64) -> (f64, f64) {
+        let (i, _) = self.locate(ln_gamma);
+        let e = &self.library.entries[i];
+        (
+            self.ln_gamma[i + 1] - self.ln_gamma[i],
+            1.0 / (e.times.len() - 1) as f64,
+        )
+    }
+}
+
+/// Samples the polyline `vertices` (segment ends at s = k/n) at sorted s ∈ [0,1], scaled by L.
+pub(crate) fn sample_contour(vertices: &[[f64; 2]], s: &[f64], length: f64, out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    let n = vertices.len().saturating_sub(1).max(1);
+    for &sj in s {
+        let x = sj.clamp(0.0, 1.0) * n as f64;
+        let k = (x.floor() as usize).min(n - 1).min(vertices.len().saturating_sub(2));
+        let r = x - k as f64;
+        let (a, b) = (vertices[k], vertices[(k + 1).min(vertices.len() - 1)]);
+        out.push([
+            length * (a[0] + r * (b[0] - a[0])),
+            length * (a[1] + r * (b[1] - a[1])),
+        ]);
+    }
+}
+
+/// Quadratic penalty for leaving the box, scaled to the cost so it dominates any gain from
+/// the clamped (flat) model outside.
+pub(crate) fn penalty(excess: f64, base: f64) -> f64 {
+    (1.0 + base.abs()) * 1.0e3 * excess * excess
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::kirchhoff::RunOptions;
+    use crate::theory::sweep::profile_library;
+
+    fn small_library() -> ProfileLibrary {
+        let o = RunOptions {
+            n: 32,
+            snapshots: 32,
+            ..RunOptions::default()
+        };
+        profile_library(&[60.0, 120.0], &o).unwrap()
+    }
+
+    /// At the library nodes the model reproduces the stored profiles exactly; half-way in ln Γ
+    /// it is the mean of the two entries at equal u; t₉₀ interpolates geometrically.
+    #[test]
+    fn reproduces_nodes_and_blends_between() {
+        let lib = small_library();
+        let m = ProfileModel::new(&lib).unwrap();
+        let (g0, g1) = (60f64.ln(), 120f64.ln());
+        let e0 = &lib.entries[0];
+        let u = e0.times[7] / e0.times[31];
+        assert_eq!(m.phi(g0, u).unwrap(), e0.profiles[7]);
+        let e1 = &lib.entries[1];
+        let mid = m.phi(0.5 * (g0 + g1), u).unwrap();
+        for k in 0..32 {
+            let expect = 0.5 * (e0.profiles[7][k] + e1.profiles[7][k]);
+            assert!((mid[k] - expect).abs() < 1e-12);
+        }
+        let t90 = m.time_to_90(0.5 * (g0 + g1));
+        assert!((t90 - (e0.times[31] * e1.times[31]).sqrt()).abs() < 1e-12 * t90);
+        assert!((m.head_angle(g1, 1.0).unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+        assert!(ProfileModel::new(&ProfileLibrary { entries: vec![lib.entries[0].clone()], ..lib.clone() }).is_err());
+    }
+
+    /// Sampling the polyline of a straight filament at s gives (L s, 0); at a vertex it
+    /// returns the vertex.
+    #[test]
+    fn sampling_is_linear_in_s() {
+        let v = contour_xy(&[0.0; 8]);
+        let mut out = Vec::new();
+        sample_contour(&v, &[0.0, 0.3, 1.0], 100.0, &mut out);
+        assert!((out[1][0] - 30.0).abs() < 1e-12 && out[1][1].abs() < 1e-15);
+        assert!((out[2][0] - 100.0).abs() < 1e-12);
+        let bent = contour_xy(&[0.1, 0.4, 0.9, 1.2]);
+        sample_contour(&bent, &[0.5], 2.0, &mut out);
+        assert!((out[0][0] - 2.0 * bent[2][0]).abs() < 1e-14);
+    }
+}

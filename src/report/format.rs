@@ -1,0 +1,109 @@
+//! Formatting of report numbers: significant digits, uncertainties, durations, memory.
+
+use super::model::Value;
+
+/// `v` with `sig` significant digits; scientific notation outside [1e-3, 1e5).
+pub(crate) fn significant(v: f64, sig: usize) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        let s = format!("{:.*e}", sig.saturating_sub(1), v);
+        // 6.870e-3 → 6.87×10⁻³ reads like the paper
+        return match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                let e: i32 = e.parse().unwrap_or(0);
+                format!("{m}×10{}", crate::figures::style::superscript(e))
+            }
+            None => s,
+        };
+    }
+    let digits_before = a.log10().floor() as i64 + 1;
+    let decimals = (sig as i64 - digits_before).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// "30.57 ± 0.12" or "30.57"; `None` if any part is non-finite (the caller refuses those).
+pub(crate) fn value(v: &Value) -> Option<String> {
+    if !v.value.is_finite() {
+        return None;
+    }
+    match v.plus_minus {
+        None => Some(significant(v.value, 4)),
+        Some(e) if e.is_finite() => Some(format!(
+            "{} ± {}",
+            significant(v.value, 4),
+            significant(e, 2)
+        )),
+        Some(_) => None,
+    }
+}
+
+/// "12.3 ms", "4.56 s", "2 min 5 s".
+pub(crate) fn duration(s: f64) -> Option<String> {
+    if !s.is_finite() || s < 0.0 {
+        return None;
+    }
+    Some(if s < 1e-3 {
+        format!("{:.0} µs", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.1} ms", s * 1e3)
+    } else if s < 120.0 {
+        format!("{s:.2} s")
+    } else {
+        format!("{} min {:.0} s", (s / 60.0).floor(), s % 60.0)
+    })
+}
+
+/// Binary units: "512 B", "3.4 MiB".
+pub(crate) fn memory(bytes: u64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut v = bytes as f64;
+    let mut k = 0;
+    while v >= 1024.0 && k < UNITS.len() - 1 {
+        v /= 1024.0;
+        k += 1;
+    }
+    if k == 0 {
+        format!("{bytes} B")
+    } else {
+        format!("{v:.1} {}", UNITS[k])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(30.5722, 4), "30.57");
+        assert_eq!(significant(7.837, 4), "7.837");
+        assert_eq!(significant(6.87e-3, 3), "0.00687");
+        assert_eq!(significant(1.5e-22, 3), "1.5×10⁻²²");
+        assert_eq!(significant(2.0e6, 2), "2×10⁶");
+        assert_eq!(significant(1234.6, 4), "1235");
+        assert_eq!(significant(0.5, 4), "0.5000");
+    }
+
+    #[test]
+    fn values_durations_memory() {
+        assert_eq!(
+            value(&Value::with_error(30.5722, 0.123)).as_deref(),
+            Some("30.57 ± 0.12")
+        );
+        assert_eq!(value(&Value::exact(f64::NAN)), None);
+        assert_eq!(value(&Value::with_error(1.0, f64::INFINITY)), None);
+        assert_eq!(duration(0.0123).as_deref(), Some("12.3 ms"));
+        assert_eq!(duration(125.0).as_deref(), Some("2 min 5 s"));
+        assert_eq!(duration(-1.0), None);
+        assert_eq!(memory(512), "512 B");
+        assert_eq!(memory(3 * 1024 * 1024 + 400 * 1024), "3.4 MiB");
+    }
+}

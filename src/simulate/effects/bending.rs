@@ -1,0 +1,154 @@
+//! Harmonic bending `U_b = κ_b/2 Σ_{j=2}^{N−1} (θ_j − π)²` (Methods), θ_j the angle at bead j
+//! between its neighbours. Continuum limit: `B ≈ σκ_b/2` for bonds σ/2.
+//!
+//! `θ_j − π` is computed as the signed turning angle `ψ_j = atan2(b₁ × b₂, b₁ · b₂)` between
+//! consecutive bond vectors instead of via `acos`: the gradient of `acos` is singular exactly at
+//! the straight configuration (θ = π), which is where every run starts, whereas `atan2` is smooth
+//! there and gives a zero force without a 0/0.
+
+use super::Effect;
+use crate::simulate::Vec2;
+
+#[derive(Debug, Clone)]
+pub struct Bending {
+    kappa_b: f64,
+    bond_length: f64,
+    /// Per bond k: `∂ angle(b_k)/∂b_k`.
+    grad: Vec<Vec2>,
+    /// Per bead: turning angle ψ (0 at the two ends).
+    psi: Vec<f64>,
+}
+
+impl Bending {
+    pub fn new(kappa_b: f64, bond_length: f64) -> Self {
+        Self {
+            kappa_b,
+            bond_length,
+            grad: Vec::new(),
+            psi: Vec::new(),
+        }
+    }
+}
+
+/// Signed turning angle between bonds `b1 = x_j − x_{j−1}` and `b2 = x_{j+1} − x_j`.
+#[inline]
+fn turning_angle(b1: Vec2, b2: Vec2) -> f64 {
+    let cross = b1.x * b2.y - b1.y * b2.x;
+    cross.atan2(b1.dot(&b2))
+}
+
+/// `∂ angle(b)/∂b = (−b_y, b_x)/|b|²`.
+#[inline]
+fn angle_gradient(b: Vec2) -> Vec2 {
+    let n2 = b.norm_squared();
+    if n2 == 0.0 {
+        Vec2::zeros()
+    } else {
+        Vec2::new(-b.y, b.x) / n2
+    }
+}
+
+impl Effect for Bending {
+    fn name(&self) -> &'static str {
+        "bending"
+    }
+
+    /// Gather form, one bead at a time without scattered writes: with `g_k = ∂angle(b_k)/∂b_k`
+    /// (bond k from bead k to k+1), `∂ψ_j/∂x_{j+1} = g_j`, `∂ψ_j/∂x_{j−1} = g_{j−1}` and
+    /// `∂ψ_j/∂x_j = −g_{j−1} − g_j`, so `F_i = κ_b [g_{i−1}(ψ_i − ψ_{i−1}) + g_i(ψ_i − ψ_{i+1})]`
+    /// with ψ = 0 at the ends. Each bond's gradient and each angle is computed once.
+    fn add_forces(&mut self, positions: &[Vec2], forces: &mut [Vec2]) {
+        let n = positions.len();
+        if n < 3 {
+            return;
+        }
+        self.grad.clear();
+        self.grad
+            .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
+        self.psi.clear();
+        self.psi.push(0.0);
+        self.psi.extend(
+            positions
+                .windows(3)
+                .map(|w| turning_angle(w[1] - w[0], w[2] - w[1])),
+        );
+        self.psi.push(0.0);
+        let (g, psi, k) = (&self.grad, &self.psi, self.kappa_b);
+        forces[0] += g[0] * (k * (psi[0] - psi[1]));
+        for i in 1..n - 1 {
+            forces[i] += (g[i - 1] * (psi[i] - psi[i - 1]) + g[i] * (psi[i] - psi[i + 1])) * k;
+        }
+        forces[n - 1] += g[n - 2] * (k * (psi[n - 1] - psi[n - 2]));
+    }
+
+    fn energy(&self, positions: &[Vec2]) -> Option<f64> {
+        Some(
+            positions
+                .windows(3)
+                .map(|w| 0.5 * self.kappa_b * turning_angle(w[1] - w[0], w[2] - w[1]).powi(2))
+                .sum(),
+        )
+    }
+
+    /// Linearised about a straight chain, `ψ_j ≈ (y_{j+1} − 2y_j + y_{j−1})/a`, so the Hessian
+    /// is `κ_b/a² DᵀD` with D the second-difference operator, `‖D‖² ≤ 16`.
+    fn stiffness(&self) -> f64 {
+        16.0 * self.kappa_b / (self.bond_length * self.bond_length)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_is_minus_gradient_and_zero_when_straight() {
+        let mut bending = Bending::new(7.0, 0.5);
+        let x = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.5, 0.05),
+            Vec2::new(0.95, 0.3),
+            Vec2::new(1.3, 0.7),
+        ];
+        let mut f = vec![Vec2::zeros(); 4];
+        bending.add_forces(&x, &mut f);
+        let h = 1e-6;
+        for i in 0..4 {
+            for d in 0..2 {
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[i][d] += h;
+                xm[i][d] -= h;
+                let fd = -(bending.energy(&xp).unwrap() - bending.energy(&xm).unwrap()) / (2.0 * h);
+                assert!(
+                    (fd - f[i][d]).abs() < 1e-4,
+                    "bead {i} dim {d}: {fd} vs {}",
+                    f[i][d]
+                );
+            }
+        }
+        let straight: Vec<Vec2> = (0..5).map(|i| Vec2::new(0.5 * i as f64, 0.0)).collect();
+        let mut f = vec![Vec2::zeros(); 5];
+        bending.add_forces(&straight, &mut f);
+        assert!(f.iter().all(|v| v.norm() == 0.0));
+    }
+
+    #[test]
+    fn energy_matches_the_continuum_bending_modulus() {
+        // A circular arc of radius R has continuum energy B L /(2R²) with B = σκ_b/2 (Methods
+        // mapping); the discrete energy with turning angle a/R per joint must agree.
+        let (kappa_b, a, radius, n) = (3.0, 0.5, 20.0, 101);
+        let x: Vec<Vec2> = (0..n)
+            .map(|i| {
+                let phi = i as f64 * a / radius;
+                Vec2::new(radius * phi.sin(), radius * (1.0 - phi.cos()))
+            })
+            .collect();
+        let discrete = Bending::new(kappa_b, a).energy(&x).unwrap();
+        let sigma = 2.0 * a;
+        let continuum = 0.5 * (sigma * kappa_b / 2.0) * ((n - 1) as f64 * a) / radius.powi(2);
+        assert!(
+            (discrete - continuum).abs() / continuum < 0.02,
+            "{discrete} vs {continuum}"
+        );
+    }
+}

@@ -1,0 +1,130 @@
+//! Bead-chain simulation of self-buckling (paper, Methods last paragraph and figure S6).
+//!
+//! A filament is a chain of `N` beads of diameter σ, consecutive beads σ/2 apart, held by stiff
+//! harmonic bonds, with a harmonic bending potential `U_b = κ_b/2 Σ_{j=2}^{N-1} (θ_j − π)²`, an
+//! active force `F_a` on each bead along the local chain tangent, and steric WCA repulsion from
+//! a V-shaped obstacle; the dynamics is overdamped Langevin, `γ dx/dt = F (+ noise)`, integrated
+//! by Euler–Maruyama. The continuum mapping is `B ≈ σκ_b/2`, `f ≈ 2F_a/σ`, so the analytic
+//! critical length is `L_c = (Γ_c·B/f)^{1/3}` (Γ_c ≈ 30.5722 passed in by the caller).
+//!
+//! Every simulation is a [`scene::Scene`]: a YAML value naming the effects it includes and the
+//! observables it records. [`integrator::Integrator`] assembles only the named effects (a short
+//! list of trait objects applied per step over the whole chain), so an absent effect costs
+//! nothing, and [`observables`] computes only what is asked for.
+
+pub mod accuracy;
+pub mod effects;
+pub mod integrator;
+pub mod observables;
+pub mod runs;
+pub mod scene;
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+pub use integrator::Integrator;
+pub use observables::Observations;
+pub use scene::Scene;
+
+/// A 2D vector (positions, forces) in units of the scene (σ for lengths).
+pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// Everything that can go wrong when building or running a scene.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// The scene YAML does not parse, or names an unknown effect / key. serde's message names
+    /// the offending key and already ends with "at line L column C"; `line`/`column` (1-based,
+    /// 0 if unknown) are kept for callers that point at the file.
+    #[error("scene: {message}")]
+    SceneSyntax {
+        message: String,
+        line: usize,
+        column: usize,
+    },
+    /// The scene parses but a value is out of range.
+    #[error("scene: {0}")]
+    SceneValue(String),
+    /// The state became non-finite: the time step is too large for the forces present.
+    #[error("simulation blew up at step {step} (t = {time}): non-finite bead position; dt = {dt}")]
+    NonFinite { step: u64, time: f64, dt: f64 },
+}
+
+/// Result of [`run_scene`]: observables plus cost figures for the CLI summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneOutput {
+    /// Names of the effects that were assembled, in application order.
+    pub effects: Vec<String>,
+    pub beads: usize,
+    pub steps: u64,
+    /// Time step used and the stability bound it was derived from.
+    pub dt: f64,
+    pub dt_stability_bound: f64,
+    /// Effect whose stiffness dominates the bound.
+    pub stiffest_effect: String,
+    pub observations: Observations,
+    pub wall_time_s: f64,
+    pub bead_steps_per_s: f64,
+}
+
+/// Runs one scene from start to end and returns its observables and timing.
+pub fn run_scene(scene: &Scene) -> Result<SceneOutput, SimulateError> {
+    let mut integrator = Integrator::new(scene)?;
+    let start = Instant::now();
+    let observations = integrator.run(scene)?;
+    let wall_time_s = start.elapsed().as_secs_f64();
+    let steps = integrator.steps_taken();
+    let bead_steps = steps as f64 * scene.chain.beads as f64;
+    Ok(SceneOutput {
+        effects: integrator
+            .effect_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        beads: scene.chain.beads,
+        steps,
+        dt: integrator.dt(),
+        dt_stability_bound: integrator.stability_bound(),
+        stiffest_effect: integrator.stiffest_effect().to_string(),
+        observations,
+        wall_time_s,
+        bead_steps_per_s: if wall_time_s > 0.0 {
+            bead_steps / wall_time_s
+        } else {
+            0.0
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn example_scenes_run_and_behave_as_their_comments_say() {
+        let glide = Scene::from_yaml(include_str!("../../scenes/glide_free.yaml")).unwrap();
+        let out = run_scene(&glide).unwrap();
+        let t = out.observations.trajectories.as_ref().unwrap();
+        // v = F_a/γ = 0.5 along +x for 10 time units.
+        let head = t.frames.last().unwrap()[0];
+        assert!(
+            (head[0] - 5.0).abs() < 1e-9 && head[1].abs() < 1e-12,
+            "{head:?}"
+        );
+        assert!(out.bead_steps_per_s > 0.0 && out.effects.len() == 3);
+        assert!(out.observations.head_force.is_none());
+
+        let s6 = Scene::from_yaml(include_str!("../../scenes/s6_l100.yaml")).unwrap();
+        let out = run_scene(&s6).unwrap();
+        let fme = out.observations.front_mid_end_angle.as_ref().unwrap();
+        let max_deviation = fme.value.iter().map(|a| 180.0 - a).fold(0.0, f64::max);
+        assert!(
+            max_deviation > 20.0,
+            "L = 1.6 L_c must buckle: {max_deviation}"
+        );
+        let contact = out.observations.contact_times.as_ref().unwrap();
+        // The head starts 2σ from the apex, touching range ≈ 0.8σ: first contact near t ≈ 1.2.
+        let t_contact = contact.head_first_contact.unwrap();
+        assert!((0.8..1.6).contains(&t_contact), "{t_contact}");
+    }
+}

@@ -1,0 +1,82 @@
+//! Cluster (case) bootstrap: resample whole clusters with replacement (Davison & Hinkley,
+//! *Bootstrap Methods and their Application*, 1997, §3.8). For buckling events the cluster is
+//! the filament, because repeated collisions of one filament are not independent.
+//!
+//! All resamples are drawn sequentially from the caller's ChaCha8 generator before any fitting,
+//! so the replicates, and anything computed from them in parallel, are bit-identical for a
+//! given seed regardless of the thread count.
+
+use super::{StatsError, quantile};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+/// `replicates` resamples, each a list of `n_clusters` cluster indices drawn with replacement.
+pub fn cluster_resamples(
+    n_clusters: usize,
+    replicates: usize,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<usize>> {
+    (0..replicates)
+        .map(|_| {
+            (0..n_clusters)
+                .map(|_| rng.random_range(0..n_clusters))
+                .collect()
+        })
+        .collect()
+}
+
+/// Percentile interval and spread of bootstrap replicates of one parameter.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PercentileInterval {
+    /// 2.5th and 97.5th percentiles (Efron's percentile interval, 95 %).
+    pub ci95_low: f64,
+    pub ci95_high: f64,
+    /// Bootstrap standard error (sd of the replicates).
+    pub se: f64,
+}
+
+/// Percentile interval of the replicate values (needs two finite values).
+pub fn percentile_interval(values: &[f64]) -> Result<PercentileInterval, StatsError> {
+    let s = quantile::sorted("bootstrap replicates", values)?;
+    Ok(PercentileInterval {
+        ci95_low: quantile::quantile_sorted(&s, 0.025),
+        ci95_high: quantile::quantile_sorted(&s, 0.975),
+        se: quantile::sample_sd("bootstrap replicates", values)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn resamples_are_seeded_and_in_range() {
+        let a = cluster_resamples(7, 5, &mut ChaCha8Rng::seed_from_u64(3));
+        let b = cluster_resamples(7, 5, &mut ChaCha8Rng::seed_from_u64(3));
+        assert_eq!(a, b);
+        assert!(a.iter().all(|r| r.len() == 7 && r.iter().all(|&i| i < 7)));
+        assert_ne!(
+            a,
+            cluster_resamples(7, 5, &mut ChaCha8Rng::seed_from_u64(4))
+        );
+    }
+
+    #[test]
+    fn bootstrap_se_of_mean_matches_plug_in_formula() {
+        // For the mean, the bootstrap SE tends to sd·√((n−1)/n)/√n (Efron & Tibshirani 1993, §5.2).
+        let x: Vec<f64> = (0..40).map(|i| ((i * 7) % 11) as f64).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let means: Vec<f64> = cluster_resamples(x.len(), 4000, &mut rng)
+            .iter()
+            .map(|r| r.iter().map(|&i| x[i]).sum::<f64>() / r.len() as f64)
+            .collect();
+        let n = x.len() as f64;
+        let expected = quantile::sample_sd("x", &x).unwrap() * ((n - 1.0) / n).sqrt() / n.sqrt();
+        let got = percentile_interval(&means).unwrap().se;
+        assert!(
+            (got - expected).abs() < 0.05 * expected,
+            "{got} vs {expected}"
+        );
+    }
+}

@@ -1,0 +1,330 @@
+//! Method-of-lines discretisation (Methods, "Numerics and fitting"): φ_i at the midpoints
+//! s_i = (i−½)h, h = 1/n, second-order differences and quadratures:
+//!
+//! - φ_ss ≈ (φ_{i−1} − 2φ_i + φ_{i+1})/h² with mirror ghosts φ₀ = φ₁, φ_{n+1} = φ_n (φ_s = 0);
+//! - ∫_{s_i}^1 g ≈ h Σ_{j>i} g_j + (h/8)(3g_i + g_{i+1}) (midpoint cells plus the half cell by
+//!   linear interpolation), g_{n+1} = g_n;
+//! - ∫_0^1 (1−max(s_i,s')) … ds' ≈ h Σ_j min(u_i,u_j) …, u_i = 1 − s_i (midpoint rule).
+//!
+//! # Why ∂tφ costs O(n)
+//! The implicit relation is G x = r with r = D²φ − ΓT, x = φ_t, G = C(hW)C + S(hW)S,
+//! W_ij = min(u_i,u_j), C = diag cos φ, S = diag sin φ. W is a Green's matrix: K = (hW)⁻¹ is
+//! tridiagonal, (1/h²)·[1, 2, …, 2, 3] on the diagonal and −1/h² off it (discrete −∂² with
+//! Neumann at the head, Dirichlet at the tail). With auxiliaries a = hWCx, b = hWSx the relation
+//! becomes local: Ca + Sb = r, SKa = CKb, x = CKa + SKb. Rotating (a,b) into the local frame,
+//! p = Ca + Sb (= r) and q = −Sa + Cb, leaves one *scalar* tridiagonal system
+//!
+//! (K∘Γc) q = (K∘Σ) r,    x = (K∘Γc) r + (K∘Σ) q,
+//!
+//! with (Γc)_ij = cos(φ_i−φ_j), Σ_ij = sin(φ_i−φ_j) (only nearest neighbours enter). K∘Γc is
+//! symmetric, weakly diagonally dominant with a strictly dominant last row, so the Thomas
+//! algorithm needs no pivoting. The tail integrals are cumulative sums of sin φ and cos φ via
+//! sin(φ_j − φ_i) = sin φ_j cos φ_i − cos φ_j sin φ_i. Total: one pass of sin/cos and five
+//! O(n) sweeps.
+
+// Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
+#![allow(clippy::needless_range_loop)]
+
+/// The discretised problem for one activity coefficient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Discretisation {
+    pub n: usize,
+    pub gamma: f64,
+}
+
+/// Scratch space for [`Discretisation::rhs`] (no allocation per evaluation).
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    c: Vec<f64>,
+    s: Vec<f64>,
+    r: Vec<f64>,
+    q: Vec<f64>,
+    diag: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl Workspace {
+    pub fn new(n: usize) -> Self {
+        Workspace {
+            c: vec![0.0; n],
+            s: vec![0.0; n],
+            r: vec![0.0; n],
+            q: vec![0.0; n],
+            diag: vec![0.0; n],
+            upper: vec![0.0; n],
+        }
+    }
+}
+
+impl Discretisation {
+    pub fn new(n: usize, gamma: f64) -> Self {
+        Discretisation { n, gamma }
+    }
+
+    pub fn h(&self) -> f64 {
+        1.0 / self.n as f64
+    }
+
+    /// Midpoints s_i.
+    pub fn midpoints(&self) -> Vec<f64> {
+        let h = self.h();
+        (0..self.n).map(|i| (i as f64 + 0.5) * h).collect()
+    }
+
+    /// Diagonal of h²K: 1 at the head (Neumann), 3 at the tail (Dirichlet half cell), 2 inside.
+    fn k_diag(&self, i: usize) -> f64 {
+        if self.n == 1 {
+            2.0
+        } else if i == 0 {
+            1.0
+        } else if i + 1 == self.n {
+            3.0
+        } else {
+            2.0
+        }
+    }
+
+    /// r = D²φ − Γ T(φ), the left-hand side of the implicit relation G φ_t = r, computed
+    /// separately (unfused) as the test reference for sweep (1) of [`Self::rhs`].
+    /// Expects `ws.c`, `ws.s` filled with cos φ, sin φ.
+    #[cfg(test)]
+    fn residual_force(&self, phi: &[f64], ws: &mut Workspace) {
+        let n = self.n;
+        let h = self.h();
+        let inv_h2 = 1.0 / (h * h);
+        // Tail sums from the tail end: Σ_{j>i} g_j for g = sin φ, cos φ.
+        let (mut tail_s, mut tail_c) = (0.0, 0.0);
+        for i in (0..n).rev() {
+            let (sn, cn) = if i + 1 < n {
+                (ws.s[i + 1], ws.c[i + 1])
+            } else {
+                (ws.s[i], ws.c[i])
+            };
+            let int_s = h * tail_s + 0.125 * h * (3.0 * ws.s[i] + sn);
+            let int_c = h * tail_c + 0.125 * h * (3.0 * ws.c[i] + cn);
+            let t_i = ws.c[i] * int_s - ws.s[i] * int_c;
+            let left = if i > 0 { phi[i - 1] } else { phi[0] };
+            let right = if i + 1 < n { phi[i + 1] } else { phi[n - 1] };
+            ws.r[i] = (left - 2.0 * phi[i] + right) * inv_h2 - self.gamma * t_i;
+            tail_s += ws.s[i];
+            tail_c += ws.c[i];
+        }
+    }
+
+    /// ∂tφ from the implicit relation, in O(n) (see the module doc). `phi_t` has length n.
+    ///
+    /// Four sweeps: (1) tail end → head: sin/cos, tail integrals, r, and the neighbour
+    /// cos/sin of differences; (2) head → tail: right side (K∘Σ)r fused with the Thomas
+    /// forward elimination of (K∘Γc)q; (3) back substitution; (4) x = (K∘Γc)r + (K∘Σ)q.
+    pub fn rhs(&self, phi: &[f64], phi_t: &mut [f64], ws: &mut Workspace) {
+        let n = self.n;
+        if n == 0 {
+            return;
+        }
+        let h = self.h();
+        let inv_h2 = 1.0 / (h * h);
+        // (1) ws.upper[i] = γ_{i,i+1} = cos(φ_i − φ_{i+1}); ws.s_diff (in phi_t) = σ_{i,i+1}.
+        let (mut tail_s, mut tail_c) = (0.0, 0.0);
+        let (mut s_next, mut c_next) = phi[n - 1].sin_cos(); // ghost g_{n+1} = g_n
+        for i in (0..n).rev() {
+            let (s_i, c_i) = if i + 1 == n {
+                (s_next, c_next)
+            } else {
+                phi[i].sin_cos()
+            };
+            ws.s[i] = s_i;
+            ws.c[i] = c_i;
+            let int_s = h * tail_s + 0.125 * h * (3.0 * s_i + s_next);
+            let int_c = h * tail_c + 0.125 * h * (3.0 * c_i + c_next);
+            let left = if i > 0 { phi[i - 1] } else { phi[0] };
+            let right = if i + 1 < n { phi[i + 1] } else { phi[n - 1] };
+            ws.r[i] =
+                (left - 2.0 * phi[i] + right) * inv_h2 - self.gamma * (c_i * int_s - s_i * int_c);
+            if i + 1 < n {
+                ws.upper[i] = c_i * c_next + s_i * s_next;
+                phi_t[i] = s_i * c_next - c_i * s_next;
+            }
+            tail_s += s_i;
+            tail_c += c_i;
+            s_next = s_i;
+            c_next = c_i;
+        }
+        // (2) h²·(K∘Σ)r, row i: σ_{i−1,i} r_{i−1} − σ_{i,i+1} r_{i+1}; Thomas forward sweep on
+        // h²(K∘Γc) = tridiag(−γ, d, −γ); ws.diag holds the reciprocal pivots.
+        let mut pivot_prev = 0.0;
+        for i in 0..n {
+            let mut b = 0.0;
+            if i > 0 {
+                b += phi_t[i - 1] * ws.r[i - 1];
+            }
+            if i + 1 < n {
+                b -= phi_t[i] * ws.r[i + 1];
+            }
+            let mut d = self.k_diag(i);
+            if i > 0 {
+                let m = -ws.upper[i - 1] * pivot_prev; // sub-diagonal / previous pivot
+                d += m * ws.upper[i - 1];
+                b -= m * ws.q[i - 1];
+            }
+            pivot_prev = 1.0 / d;
+            ws.diag[i] = pivot_prev;
+            ws.q[i] = b;
+        }
+        // (3) back substitution.
+        ws.q[n - 1] *= ws.diag[n - 1];
+        for i in (0..n - 1).rev() {
+            ws.q[i] = (ws.q[i] + ws.upper[i] * ws.q[i + 1]) * ws.diag[i];
+        }
+        // (4) x = (K∘Γc) r + (K∘Σ) q.
+        let mut sigma_prev = 0.0; // σ_{i−1,i}
+        for i in 0..n {
+            let sigma_next = if i + 1 < n { phi_t[i] } else { 0.0 };
+            let mut v = self.k_diag(i) * ws.r[i];
+            if i > 0 {
+                v += -ws.upper[i - 1] * ws.r[i - 1] + sigma_prev * ws.q[i - 1];
+            }
+            if i + 1 < n {
+                v += -ws.upper[i] * ws.r[i + 1] - sigma_next * ws.q[i + 1];
+            }
+            phi_t[i] = v * inv_h2;
+            sigma_prev = sigma_next;
+        }
+    }
+
+    /// The linearisation about the straight filament φ = 0, applied to v:
+    /// K (D² v − Γ T_lin v), T_lin v = tail(v) − tail(1)·v.
+    pub fn linear_rhs(&self, v: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let h = self.h();
+        let inv_h2 = 1.0 / (h * h);
+        let mut r = vec![0.0; n];
+        let mut tail_v = 0.0;
+        for i in (0..n).rev() {
+            let vn = if i + 1 < n { v[i + 1] } else { v[i] };
+            let int_v = h * tail_v + 0.125 * h * (3.0 * v[i] + vn);
+            let int_1 = h * (n - 1 - i) as f64 + 0.5 * h;
+            let left = if i > 0 { v[i - 1] } else { v[0] };
+            let right = if i + 1 < n { v[i + 1] } else { v[n - 1] };
+            r[i] = (left - 2.0 * v[i] + right) * inv_h2 - self.gamma * (int_v - int_1 * v[i]);
+            tail_v += v[i];
+        }
+        for i in 0..n {
+            let mut x = self.k_diag(i) * r[i];
+            if i > 0 {
+                x -= r[i - 1];
+            }
+            if i + 1 < n {
+                x -= r[i + 1];
+            }
+            out[i] = x * inv_h2;
+        }
+    }
+
+    /// Relative residual of the discrete force balance G φ_t = r at state φ, with φ_t from the
+    /// O(n) solve and G assembled densely (O(n²)): max_i |(Gφ_t − r)_i| / max_i |r_i|.
+    pub fn balance_residual(&self, phi: &[f64]) -> f64 {
+        let n = self.n;
+        let h = self.h();
+        let mut ws = Workspace::new(n);
+        let mut phi_t = vec![0.0; n];
+        self.rhs(phi, &mut phi_t, &mut ws);
+        let r = ws.r.clone();
+        let s = self.midpoints();
+        let mut worst = 0.0f64;
+        let mut scale = 0.0f64;
+        for i in 0..n {
+            let g: f64 = (0..n)
+                .map(|j| h * (1.0 - s[i].max(s[j])) * (phi[i] - phi[j]).cos() * phi_t[j])
+                .sum();
+            worst = worst.max((g - r[i]).abs());
+            scale = scale.max(r[i].abs());
+        }
+        if scale > 0.0 { worst / scale } else { worst }
+    }
+
+    /// Head angle φ(s=0) from the two first midpoints, quadratic with φ_s(0) = 0:
+    /// φ(0) ≈ (9φ₁ − φ₂)/8.
+    pub fn head_angle(&self, phi: &[f64]) -> f64 {
+        if phi.len() < 2 {
+            phi.first().copied().unwrap_or(0.0)
+        } else {
+            (9.0 * phi[0] - phi[1]) / 8.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    /// Dense reference: assemble G_ij = h min(u_i,u_j) cos(φ_i − φ_j) and solve G x = r by LU.
+    fn dense_rhs(d: &Discretisation, phi: &[f64]) -> Vec<f64> {
+        let n = d.n;
+        let h = d.h();
+        let s = d.midpoints();
+        let mut ws = Workspace::new(n);
+        for i in 0..n {
+            ws.s[i] = phi[i].sin();
+            ws.c[i] = phi[i].cos();
+        }
+        d.residual_force(phi, &mut ws);
+        let g = DMatrix::from_fn(n, n, |i, j| {
+            h * (1.0 - s[i].max(s[j])) * (phi[i] - phi[j]).cos()
+        });
+        let x = g.lu().solve(&DVector::from_vec(ws.r.clone())).unwrap();
+        x.iter().copied().collect()
+    }
+
+    /// The O(n) rotated-frame solve equals the dense O(n³) solve of the same discrete relation.
+    #[test]
+    fn fast_rhs_equals_dense_solve() {
+        for &n in &[1usize, 2, 5, 16, 64] {
+            let d = Discretisation::new(n, 250.0);
+            let phi: Vec<f64> = d
+                .midpoints()
+                .iter()
+                .map(|s| 1.3 * (3.0 * s).sin() + 0.4 * s)
+                .collect();
+            let mut fast = vec![0.0; n];
+            d.rhs(&phi, &mut fast, &mut Workspace::new(n));
+            let dense = dense_rhs(&d, &phi);
+            let scale = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for i in 0..n {
+                assert!(
+                    (fast[i] - dense[i]).abs() <= 1e-9 * scale,
+                    "n={n} i={i}: {} vs {}",
+                    fast[i],
+                    dense[i]
+                );
+            }
+        }
+    }
+
+    /// The linear operator is the derivative of the nonlinear one at φ = 0 (finite differences),
+    /// and a rigid rotation is exactly neutral for the nonlinear operator at any angle.
+    #[test]
+    fn linearisation_and_neutral_rotation() {
+        let n = 32;
+        let d = Discretisation::new(n, 100.0);
+        let v: Vec<f64> = d
+            .midpoints()
+            .iter()
+            .map(|s| (2.0 * s).cos() + s * s)
+            .collect();
+        let eps = 1e-7;
+        let small: Vec<f64> = v.iter().map(|x| eps * x).collect();
+        let mut nl = vec![0.0; n];
+        d.rhs(&small, &mut nl, &mut Workspace::new(n));
+        let mut lin = vec![0.0; n];
+        d.linear_rhs(&v, &mut lin);
+        let scale = lin.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for i in 0..n {
+            assert!((nl[i] / eps - lin[i]).abs() < 1e-5 * scale, "{i}");
+        }
+        let rigid = vec![0.7; n];
+        let mut out = vec![1.0; n];
+        d.rhs(&rigid, &mut out, &mut Workspace::new(n));
+        assert!(out.iter().all(|x| x.abs() < 1e-9), "{out:?}");
+    }
+}

@@ -1,0 +1,428 @@
+//! One buckling run: the Kirchhoff method of lines at activity Γ, started from the most
+//! unstable linear mode at small head angle, integrated with ROS2 until the head angle φ(s=0)
+//! (relative to the initial straight direction φ = 0) reaches 90°, with 64 snapshots evenly
+//! spaced in time from the start to that moment (Methods, "Numerics and fitting").
+//!
+//! Snapshots come from cubic Hermite interpolation between accepted steps (it uses f at both
+//! ends, which the next step needs anyway, and is third-order, above ROS2's second order).
+//! The end time is located on the same interpolant by bisection.
+//!
+//! Termination: `Buckled` when the head reaches the target angle; `Decayed` when the head angle
+//! falls below 1/10 of its start (linearly stable, Γ < Γc); `Stagnated` when neither happens
+//! within `max_steps` steps or before t = `max_time_growth_units`/λ (slow growth just above Γc).
+
+use super::grid::{Discretisation, Workspace};
+use super::ros2::{OdeSystem, Ros2, step_factor};
+use super::stability::linear_mode;
+use crate::theory::TheoryError;
+
+/// Options of a buckling run.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunOptions {
+    /// Segments (midpoints).
+    pub n: usize,
+    /// Initial head angle (rad).
+    pub initial_head_angle: f64,
+    /// Final head angle (rad), 90°.
+    pub final_head_angle: f64,
+    /// Relative local error tolerance of ROS2. Default 3e-3, chosen from the accuracy table
+    /// (`accuracy::mol_accuracy_table`, Γ = 100 and 1000 against n = 256, rtol = 1e-6): there
+    /// the time-stepping error (profiles ≲ 4e-3 rad, t₉₀ ≲ 1e-3 relative, linear growth rate
+    /// 0.36%) matches the spatial error of n = 64, and tighter tolerances only cost time.
+    pub rtol: f64,
+    /// Number of stored snapshots.
+    pub snapshots: usize,
+    pub max_steps: usize,
+    /// Steps a Jacobian is reused for (see `ros2.rs`); 40 halves the time of 10 with identical
+    /// errors in the accuracy table.
+    pub max_jacobian_age: usize,
+    /// Give up after this many linear e-folding times 1/λ.
+    pub max_time_growth_units: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            n: 64,
+            initial_head_angle: 1e-3,
+            final_head_angle: std::f64::consts::FRAC_PI_2,
+            rtol: 3e-3,
+            snapshots: 64,
+            max_steps: 20_000,
+            max_jacobian_age: 40,
+            max_time_growth_units: 1.0e4,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum RunStatus {
+    Buckled,
+    Decayed,
+    Stagnated,
+}
+
+/// The outcome of one run; times in units of t₀ = L⁴η/B.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BucklingRun {
+    pub gamma: f64,
+    pub n: usize,
+    pub status: RunStatus,
+    /// Linear growth rate λ(Γ) of the initial mode (1/t₀).
+    pub linear_growth_rate: f64,
+    /// Snapshot times (only for `Buckled`; evenly spaced from 0 to the 90° moment).
+    pub times: Vec<f64>,
+    /// φ_i at each snapshot.
+    pub profiles: Vec<Vec<f64>>,
+    /// Head angle at each snapshot.
+    pub head_angles: Vec<f64>,
+    /// (t, head angle) at every accepted step, for growth-rate checks.
+    pub trajectory: Vec<(f64, f64)>,
+    pub accepted_steps: usize,
+    pub rejected_steps: usize,
+    pub rhs_evaluations: usize,
+    pub lu_factorisations: usize,
+    pub jacobians: usize,
+}
+
+struct Kirchhoff {
+    d: Discretisation,
+    ws: Workspace,
+}
+
+impl OdeSystem for Kirchhoff {
+    fn dim(&self) -> usize {
+        self.d.n
+    }
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
+        self.d.rhs(y, dy, &mut self.ws);
+    }
+}
+
+/// A stored step end: time, state, derivative.
+type Knot<'a> = (f64, &'a [f64], &'a [f64]);
+
+fn hermite((t0, y0, f0): Knot, (t1, y1, f1): Knot, t: f64, out: &mut [f64]) {
+    let hs = t1 - t0;
+    let tau = if hs > 0.0 { (t - t0) / hs } else { 1.0 };
+    let t2 = tau * tau;
+    let t3 = t2 * tau;
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + tau;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = t3 - t2;
+    for i in 0..out.len() {
+        out[i] = h00 * y0[i] + h10 * hs * f0[i] + h01 * y1[i] + h11 * hs * f1[i];
+    }
+}
+
+fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
+    let bad = |why: String| {
+        Err(TheoryError::InvalidArgument {
+            what: "buckling_run",
+            why,
+        })
+    };
+    if !(gamma.is_finite() && gamma > 0.0) {
+        return bad(format!("Γ = {gamma} must be positive and finite"));
+    }
+    if o.n < 4 {
+        return bad(format!("n = {} must be ≥ 4", o.n));
+    }
+    if !(o.initial_head_angle > 0.0 && o.initial_head_angle < o.final_head_angle) {
+        return bad(format!(
+            "need 0 < initial head angle {} < final {}",
+            o.initial_head_angle, o.final_head_angle
+        ));
+    }
+    if !(o.rtol > 0.0 && o.rtol < 1.0) || o.snapshots < 2 {
+        return bad(format!(
+            "rtol = {} in (0,1) and snapshots = {} ≥ 2 needed",
+            o.rtol, o.snapshots
+        ));
+    }
+    Ok(())
+}
+
+/// Runs the Kirchhoff method of lines at Γ from the linear mode (see the module doc).
+pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, TheoryError> {
+    validate(gamma, options)?;
+    let n = options.n;
+    let d = Discretisation::new(n, gamma);
+    let mode = linear_mode(&d)?;
+    let lambda = mode.growth_rate;
+    let mut y: Vec<f64> = mode
+        .mode
+        .iter()
+        .map(|v| v * options.initial_head_angle)
+        .collect();
+    let mut sys = Kirchhoff {
+        d: d.clone(),
+        ws: Workspace::new(n),
+    };
+    let mut ros = Ros2::new(n, options.rtol);
+    ros.max_jacobian_age = options.max_jacobian_age.max(1);
+    let mut f = vec![0.0; n];
+    sys.rhs(&y, &mut f);
+    ros.rhs_evaluations += 1;
+    // Trajectory of accepted steps: (t, y, f) for dense output.
+    let mut ts = vec![0.0];
+    let mut ys = vec![y.clone()];
+    let mut fs = vec![f.clone()];
+    let head0 = d.head_angle(&y);
+    let mut trajectory = vec![(0.0, head0)];
+    let rate_scale = lambda.abs().max(1.0);
+    let t_max = options.max_time_growth_units / rate_scale;
+    let mut h = 1e-2 / rate_scale;
+    let (mut accepted, mut rejected) = (0usize, 0usize);
+    let mut t = 0.0;
+    let mut status = RunStatus::Stagnated;
+    while accepted + rejected < options.max_steps && t < t_max {
+        let out = ros.step(&mut sys, &y, &f, h)?;
+        if out.error > 1.0 || !out.y_new.iter().all(|x| x.is_finite()) {
+            rejected += 1;
+            h *= step_factor(out.error).min(0.5);
+            ros.invalidate_jacobian();
+            if h < 1e-14 * (t + h).max(1e-300) {
+                return Err(TheoryError::Integration {
+                    t,
+                    why: format!("step size underflow (h = {h:e}) at Γ = {gamma}"),
+                });
+            }
+            continue;
+        }
+        accepted += 1;
+        t += h;
+        y = out.y_new;
+        sys.rhs(&y, &mut f);
+        ros.rhs_evaluations += 1;
+        let head = d.head_angle(&y);
+        ts.push(t);
+        ys.push(y.clone());
+        fs.push(f.clone());
+        trajectory.push((t, head));
+        if head >= options.final_head_angle {
+            status = RunStatus::Buckled;
+            break;
+        }
+        if head.abs() < 0.1 * head0 {
+            status = RunStatus::Decayed;
+            break;
+        }
+        // Keep h (and the factorisation) unless the controller asks for a clear change.
+        let factor = step_factor(out.error);
+        if !(0.9..=1.5).contains(&factor) {
+            h *= factor;
+        }
+    }
+    let mut run = BucklingRun {
+        gamma,
+        n,
+        status,
+        linear_growth_rate: lambda,
+        times: Vec::new(),
+        profiles: Vec::new(),
+        head_angles: Vec::new(),
+        trajectory,
+        accepted_steps: accepted,
+        rejected_steps: rejected,
+        rhs_evaluations: ros.rhs_evaluations,
+        lu_factorisations: ros.lu_factorisations,
+        jacobians: ros.jacobians,
+    };
+    if status != RunStatus::Buckled {
+        return Ok(run);
+    }
+    // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
+    let k = ts.len() - 1;
+    let mut buf = vec![0.0; n];
+    let head_at = |tq: f64, buf: &mut [f64]| {
+        hermite(
+            (ts[k - 1], &ys[k - 1], &fs[k - 1]),
+            (ts[k], &ys[k], &fs[k]),
+            tq,
+            buf,
+        );
+        d.head_angle(buf)
+    };
+    let (mut lo, mut hi) = (ts[k - 1], ts[k]);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if head_at(mid, &mut buf) >= options.final_head_angle {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let t_end = hi;
+    let m = options.snapshots;
+    let mut seg = 0usize;
+    for j in 0..m {
+        let tq = t_end * j as f64 / (m - 1) as f64;
+        while seg + 1 < ts.len() - 1 && ts[seg + 1] < tq {
+            seg += 1;
+        }
+        let mut phi = vec![0.0; n];
+        hermite(
+            (ts[seg], &ys[seg], &fs[seg]),
+            (ts[seg + 1], &ys[seg + 1], &fs[seg + 1]),
+            tq,
+            &mut phi,
+        );
+        run.head_angles.push(d.head_angle(&phi));
+        run.times.push(tq);
+        run.profiles.push(phi);
+    }
+    Ok(run)
+}
+
+impl BucklingRun {
+    /// Growth rate fitted (least squares on ln head angle) to the accepted steps whose head
+    /// angle stays below `max_factor` × the initial one: the linear regime.
+    pub fn fitted_growth_rate(&self, max_factor: f64) -> Option<f64> {
+        let head0 = self.trajectory.first()?.1;
+        let pts: Vec<(f64, f64)> = self
+            .trajectory
+            .iter()
+            .take_while(|(_, a)| *a <= max_factor * head0 && *a > 0.0)
+            .map(|&(t, a)| (t, a.ln()))
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let k = pts.len() as f64;
+        let mt = pts.iter().map(|p| p.0).sum::<f64>() / k;
+        let ml = pts.iter().map(|p| p.1).sum::<f64>() / k;
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - ml)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
+        (sxx > 0.0).then(|| sxy / sxx)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::critical::critical_gamma;
+
+    /// Acceptance: started at small amplitude, the nonlinear solver grows at λ(Γ) within 1%.
+    #[test]
+    fn nonlinear_growth_matches_linear_rate() {
+        for &g in &[100.0, 1000.0] {
+            let run = buckling_run(g, &RunOptions::default()).unwrap();
+            assert_eq!(run.status, RunStatus::Buckled);
+            let fitted = run.fitted_growth_rate(10.0).unwrap();
+            let rel = (fitted - run.linear_growth_rate).abs() / run.linear_growth_rate;
+            eprintln!(
+                "Γ={g}: λ={} fitted={fitted} rel={rel:e} steps={}+{} rhs={}",
+                run.linear_growth_rate, run.accepted_steps, run.rejected_steps, run.rhs_evaluations
+            );
+            assert!(rel < 0.01, "Γ={g}: {fitted} vs {}", run.linear_growth_rate);
+            assert_eq!(run.times.len(), 64);
+            assert!((run.head_angles[63] - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+            assert!((run.head_angles[0] - 1e-3).abs() < 1e-9);
+        }
+    }
+
+    /// Acceptance: Γ = 0.9 Γc does not buckle.
+    #[test]
+    fn below_critical_does_not_buckle() {
+        let run = buckling_run(0.9 * critical_gamma().unwrap(), &RunOptions::default()).unwrap();
+        assert_ne!(run.status, RunStatus::Buckled);
+        assert!(run.linear_growth_rate < 0.0);
+        assert!(
+            run.trajectory
+                .iter()
+                .all(|(_, a)| a.is_finite() && *a < 2e-3)
+        );
+    }
+}
+/// Hard cases (issue point 7): near-critical, very stiff, tiny amplitude, fine grid. Each checks
+/// finiteness, the linear-regime growth rate against λ(Γ) and the discrete force balance
+/// G φ_t = D²φ − ΓT at the last state (dense O(n²) residual, independent of the O(n) solve).
+#[cfg(test)]
+mod hard_cases {
+    use super::*;
+    use crate::theory::critical::critical_gamma;
+
+    fn check(run: &BucklingRun, rate_tol: f64) {
+        assert!(
+            run.trajectory
+                .iter()
+                .all(|(t, a)| t.is_finite() && a.is_finite())
+        );
+        assert!(run.profiles.iter().flatten().all(|x| x.is_finite()));
+        let fitted = run
+            .fitted_growth_rate(10.0)
+            .expect("enough linear-regime steps");
+        let rel = ((fitted - run.linear_growth_rate) / run.linear_growth_rate).abs();
+        assert!(
+            rel < rate_tol,
+            "Γ = {}: fitted {fitted} vs λ {}",
+            run.gamma,
+            run.linear_growth_rate
+        );
+        if let Some(last) = run.profiles.last() {
+            let d = Discretisation::new(run.n, run.gamma);
+            assert!(d.balance_residual(last) < 1e-9, "force balance");
+        }
+    }
+
+    #[test]
+    fn near_critical_terminates() {
+        let g = 1.01 * critical_gamma().unwrap();
+        let run = buckling_run(g, &RunOptions::default()).unwrap();
+        assert!(run.linear_growth_rate > 0.0);
+        assert!(matches!(
+            run.status,
+            RunStatus::Buckled | RunStatus::Stagnated
+        ));
+        check(&run, 0.01);
+    }
+
+    /// At Γ = 1e5 the mode is confined to ~Γ^{-1/3} ≈ L/46 at the head, so a head angle of 1e-3
+    /// is already nonlinear there (the fitted rate falls 7% below λ over a 10× growth window);
+    /// started at 1e-6 the linear regime is clean and the rate matches λ to 0.1%.
+    #[test]
+    fn very_stiff_gamma_1e5() {
+        let options = RunOptions {
+            initial_head_angle: 1e-6,
+            ..RunOptions::default()
+        };
+        let run = buckling_run(1e5, &options).unwrap();
+        assert_eq!(run.status, RunStatus::Buckled);
+        check(&run, 0.01);
+    }
+
+    #[test]
+    fn tiny_amplitude() {
+        let options = RunOptions {
+            initial_head_angle: 1e-8,
+            ..RunOptions::default()
+        };
+        let run = buckling_run(100.0, &options).unwrap();
+        assert_eq!(run.status, RunStatus::Buckled);
+        check(&run, 0.01);
+    }
+
+    #[test]
+    fn fine_grid_n256() {
+        let options = RunOptions {
+            n: 256,
+            ..RunOptions::default()
+        };
+        let run = buckling_run(1000.0, &options).unwrap();
+        assert_eq!(run.status, RunStatus::Buckled);
+        check(&run, 0.01);
+    }
+
+    #[test]
+    fn bad_options_are_refused() {
+        assert!(buckling_run(f64::NAN, &RunOptions::default()).is_err());
+        let o = RunOptions {
+            n: 2,
+            ..RunOptions::default()
+        };
+        assert!(buckling_run(100.0, &o).is_err());
+    }
+}

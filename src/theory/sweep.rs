@@ -1,0 +1,229 @@
+//! The profile library (Methods, "Numerics and fitting"): buckling runs for 30 activity
+//! coefficients from just above Γc to L/L_c ≈ 9 (Γ = 9³Γc ≈ 22,000), geometric in Γ, run in
+//! parallel with rayon (results collected in index order, so the library is bit-identical at any
+//! thread count), plus the interpolation the profile fit needs: φ linear in s and t, and the
+//! contour x(s), y(s) with the head at the origin.
+
+use super::TheoryError;
+use super::critical::critical_gamma;
+use super::kirchhoff::{RunOptions, RunStatus, buckling_run};
+use rayon::prelude::*;
+
+/// One Γ of the library; times in units of t₀ = L⁴η/B, profiles φ_i at the n midpoints.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ProfileEntry {
+    pub gamma: f64,
+    pub linear_growth_rate: f64,
+    pub times: Vec<f64>,
+    pub profiles: Vec<Vec<f64>>,
+    pub head_angles: Vec<f64>,
+}
+
+/// The library: every entry buckled to 90°.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ProfileLibrary {
+    pub n: usize,
+    pub options: RunOptions,
+    pub entries: Vec<ProfileEntry>,
+}
+
+/// A profile φ(s) at the midpoints, evaluated anywhere by linear interpolation.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Profile {
+    pub phi: Vec<f64>,
+}
+
+impl Profile {
+    /// φ(s) for s ∈ [0,1], linear between midpoints; constant in the end half-cells
+    /// (consistent with the torque-free ends φ_s = 0).
+    /// An empty profile is the straight filament, φ = 0.
+    pub fn at(&self, s: f64) -> f64 {
+        let n = self.phi.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let x = (s.clamp(0.0, 1.0) * n as f64 - 0.5).clamp(0.0, (n - 1) as f64);
+        let i = (x.floor() as usize).min(n.saturating_sub(2));
+        let w = x - i as f64;
+        if n == 1 {
+            self.phi[0]
+        } else {
+            (1.0 - w) * self.phi[i] + w * self.phi[i + 1]
+        }
+    }
+}
+
+/// The default 30 activity coefficients: geometric from 1.05Γc to 9³Γc.
+pub fn default_gammas() -> Result<Vec<f64>, TheoryError> {
+    let gc = critical_gamma()?;
+    Ok(geometric_gammas(1.05 * gc, 729.0 * gc, 30))
+}
+
+/// `count` values geometric from `lo` to `hi` inclusive.
+pub fn geometric_gammas(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    match count {
+        0 => return Vec::new(),
+        1 => return vec![lo],
+        _ => {}
+    }
+    let ratio = (hi / lo).ln() / (count - 1) as f64;
+    (0..count).map(|k| lo * (ratio * k as f64).exp()).collect()
+}
+
+/// Runs all Γ in parallel; any run that does not reach the final head angle is an error naming
+/// its Γ and status.
+pub fn profile_library(
+    gammas: &[f64],
+    options: &RunOptions,
+) -> Result<ProfileLibrary, TheoryError> {
+    let runs: Vec<Result<ProfileEntry, TheoryError>> = gammas
+        .par_iter()
+        .map(|&g| {
+            let run = buckling_run(g, options)?;
+            if run.status != RunStatus::Buckled {
+                return Err(TheoryError::Integration {
+                    t: run.trajectory.last().map_or(0.0, |p| p.0),
+                    why: format!(
+                        "Γ = {g}: run ended {:?} before the final head angle",
+                        run.status
+                    ),
+                });
+            }
+            Ok(ProfileEntry {
+                gamma: g,
+                linear_growth_rate: run.linear_growth_rate,
+                times: run.times,
+                profiles: run.profiles,
+                head_angles: run.head_angles,
+            })
+        })
+        .collect();
+    Ok(ProfileLibrary {
+        n: options.n,
+        options: options.clone(),
+        entries: runs.into_iter().collect::<Result<_, _>>()?,
+    })
+}
+
+impl ProfileLibrary {
+    /// φ(s) of entry `index` at time t (units t₀), linear in t between snapshots; t is
+    /// clamped to [0, t_90].
+    pub fn profile(&self, index: usize, t: f64) -> Result<Profile, TheoryError> {
+        let e = self
+            .entries
+            .get(index)
+            .ok_or_else(|| TheoryError::InvalidArgument {
+                what: "ProfileLibrary::profile",
+                why: format!("index {index} ≥ {} entries", self.entries.len()),
+            })?;
+        if !t.is_finite() {
+            return Err(TheoryError::InvalidArgument {
+                what: "ProfileLibrary::profile",
+                why: format!("t = {t} not finite"),
+            });
+        }
+        let m = e.times.len();
+        if m < 2 || e.profiles.len() != m {
+            return Err(TheoryError::InvalidArgument {
+                what: "ProfileLibrary::profile",
+                why: format!(
+                    "entry {index} has {m} times and {} profiles",
+                    e.profiles.len()
+                ),
+            });
+        }
+        let t_end = e.times[m - 1];
+        let tq = t.clamp(0.0, t_end);
+        let k = e.times.partition_point(|&x| x <= tq).clamp(1, m - 1);
+        let (t0, t1) = (e.times[k - 1], e.times[k]);
+        let w = if t1 > t0 { (tq - t0) / (t1 - t0) } else { 0.0 };
+        let phi = e.profiles[k - 1]
+            .iter()
+            .zip(&e.profiles[k])
+            .map(|(a, b)| (1.0 - w) * a + w * b)
+            .collect();
+        Ok(Profile { phi })
+    }
+}
+
+/// Contour points (in units of L) at the segment ends s = 0, h, …, 1, head at the origin:
+/// x_{k+1} = x_k + h (cos φ_k, sin φ_k) with φ_k the midpoint angle (second order).
+pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
+    let h = 1.0 / phi.len().max(1) as f64;
+    let mut pts = Vec::with_capacity(phi.len() + 1);
+    let (mut x, mut y) = (0.0, 0.0);
+    pts.push([x, y]);
+    for &p in phi {
+        x += h * p.cos();
+        y += h * p.sin();
+        pts.push([x, y]);
+    }
+    pts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The full default library: 30 buckled entries, 64 snapshots each, ending at 90°,
+    /// times to buckle decreasing with Γ; bit-identical when recomputed on one thread.
+    #[test]
+    fn default_library_is_complete_and_deterministic() {
+        let gammas = default_gammas().unwrap();
+        assert_eq!(gammas.len(), 30);
+        assert!((gammas[29] / gammas[0] - 729.0 / 1.05).abs() < 1e-9);
+        let lib = profile_library(&gammas, &RunOptions::default()).unwrap();
+        for w in lib.entries.windows(2) {
+            assert!(w[1].times[63] < w[0].times[63], "t_90 must fall with Γ");
+        }
+        for e in &lib.entries {
+            assert_eq!(e.profiles.len(), 64);
+            assert!((e.head_angles[63] - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+            assert!(e.profiles.iter().flatten().all(|x| x.is_finite()));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let again = pool
+            .install(|| profile_library(&gammas[..3], &RunOptions::default()))
+            .unwrap();
+        assert_eq!(again.entries[..], lib.entries[..3]);
+        let json = serde_json::to_string(&again).unwrap();
+        let back: ProfileLibrary = serde_json::from_str(&json).unwrap();
+        // serde_json without its `float_roundtrip` feature may be off by 1 ulp on parsing.
+        for (a, b) in back.entries.iter().zip(&again.entries) {
+            for (x, y) in a.profiles.iter().flatten().zip(b.profiles.iter().flatten()) {
+                assert!((x - y).abs() <= 4.0 * f64::EPSILON * y.abs());
+            }
+            assert_eq!(a.times.len(), b.times.len());
+        }
+    }
+
+    /// Interpolation is exact at snapshots and midpoints; the contour of a straight filament
+    /// at angle α ends at (cos α, sin α); a quarter circle (φ = πs/2) ends near (2/π, 2/π).
+    #[test]
+    fn interpolation_and_contour() {
+        let lib = profile_library(&[100.0], &RunOptions::default()).unwrap();
+        let e = &lib.entries[0];
+        let p = lib.profile(0, e.times[10]).unwrap();
+        assert_eq!(p.phi, e.profiles[10]);
+        let mid = lib.profile(0, 0.5 * (e.times[10] + e.times[11])).unwrap();
+        assert!((mid.phi[5] - 0.5 * (e.profiles[10][5] + e.profiles[11][5])).abs() < 1e-15);
+        assert!(lib.profile(1, 0.0).is_err());
+        let s5 = (5.0 + 0.5) / 64.0;
+        assert!((p.at(s5) - p.phi[5]).abs() < 1e-15);
+        let end = *contour_xy(&[0.3; 16]).last().unwrap();
+        assert!((end[0] - 0.3f64.cos()).abs() < 1e-14 && (end[1] - 0.3f64.sin()).abs() < 1e-14);
+        let n = 256;
+        let arc: Vec<f64> = (0..n)
+            .map(|i| std::f64::consts::FRAC_PI_2 * (i as f64 + 0.5) / n as f64)
+            .collect();
+        let end = *contour_xy(&arc).last().unwrap();
+        let r = 2.0 / std::f64::consts::PI;
+        assert!(
+            (end[0] - r).abs() < 1e-5 && (end[1] - r).abs() < 1e-5,
+            "{end:?}"
+        );
+    }
+}

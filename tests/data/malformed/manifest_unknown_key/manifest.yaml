@@ -1,0 +1,5 @@
+dataset: minimal
+colour: blue
+source: {kind: synthetic, generator: none, seed: 1}
+species:
+  - {id: alpha, name: Alpha test, strain: none}
