@@ -46,3 +46,26 @@ steps:
     kind: active_force
     per: species
     needs: [critical_gamma, bending, logistic]
+
+  # Methods, "Numerics and fitting": Eq. (kirchhoff) by the method of lines, n = 64, for 30 Γ
+  # from just above Γc to L/Lc ≈ 9 (figure S5; the library the profile fits interpolate).
+  - id: kirchhoff_sweep
+    kind: kirchhoff_sweep
+    needs: [critical_gamma]
+    params: {count: 30, first_over_critical: 1.05, length_ratio_max: 9.0}
+
+  # Accuracy costs time: method-of-lines error vs wall time over n and tolerance.
+  - id: kirchhoff_accuracy
+    kind: kirchhoff_accuracy
+
+  # Figure S6: bead chains hitting a V-trap (short ones stagnate, long ones buckle) ...
+  - id: bead_chain_runs
+    kind: bead_chain_runs
+    needs: [critical_gamma]
+  # ... and the length sweep that locates the numerical threshold against the analytic Lc.
+  - id: bead_chain_sweep
+    kind: bead_chain_sweep
+    needs: [critical_gamma]
+  - id: bead_chain_accuracy
+    kind: bead_chain_accuracy
+    needs: [critical_gamma]

@@ -6,7 +6,7 @@ mod dag;
 mod data;
 mod plan;
 pub mod project;
-mod run;
+pub mod run;
 mod verify;
 
 use std::any::Any;
@@ -25,6 +25,8 @@ pub struct App {
     pub registry: fn() -> Registry,
     /// Load (and validate) what steps read besides their inputs, from the data folder.
     pub environment: fn(&Path) -> Result<Arc<dyn Any + Send + Sync>>,
+    /// Render reports/index.html from a finished run (None: no report).
+    pub report: Option<fn(&run::RunView) -> Result<String>>,
 }
 
 impl App {
@@ -33,6 +35,7 @@ impl App {
         App {
             registry: crate::pipeline::registry,
             environment: crate::pipeline::environment,
+            report: Some(crate::pipeline::report::render),
         }
     }
 }

@@ -6,7 +6,16 @@ use super::{App, Common};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
 use crate::workflow::slurm::Slurm;
-use crate::workflow::{Executor, Local, Outcome, RunOutcome, results};
+use crate::workflow::{Engine, Executor, Local, Outcome, RunOutcome, results};
+
+/// What a report builder sees after a successful run.
+pub struct RunView<'a> {
+    pub engine: &'a Engine,
+    pub outcome: &'a RunOutcome,
+    /// The merged results.json document.
+    pub results: &'a serde_json::Value,
+    pub data_dir: &'a std::path::Path,
+}
 
 /// `--executor`.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -16,14 +25,14 @@ pub enum ExecutorChoice {
 }
 
 pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice) -> Result<i32> {
-    let (project, outcome) = match choice {
+    let (project, engine, outcome) = match choice {
         ExecutorChoice::Local => execute(app, common, targets, &Local)?,
         ExecutorChoice::Slurm => {
             let slurm = Slurm::for_invocation(common)?;
             execute(app, common, targets, &slurm)?
         }
     };
-    finish(&project, &outcome)
+    finish(app, &project, &engine, &outcome)
 }
 
 /// Run and write the run record; shared with `verify`.
@@ -32,7 +41,7 @@ pub fn execute(
     common: &Common,
     targets: &[String],
     executor: &dyn Executor,
-) -> Result<(Project, RunOutcome)> {
+) -> Result<(Project, Engine, RunOutcome)> {
     let mut project = Project::locate(common)?;
     let env = (app.environment)(&project.data_dir)?;
     let engine = project.engine(common, (app.registry)(), env)?;
@@ -43,11 +52,11 @@ pub fn execute(
         &project.cache_dir.join("..").join("runs").join("last.json"),
         &record,
     )?;
-    Ok((project, outcome))
+    Ok((project, engine, outcome))
 }
 
-/// Report errors, or write results.json; return the exit code.
-pub fn finish(project: &Project, outcome: &RunOutcome) -> Result<i32> {
+/// Report errors, or write results.json and the HTML report; return the exit code.
+pub fn finish(app: App, project: &Project, engine: &Engine, outcome: &RunOutcome) -> Result<i32> {
     let ran = outcome
         .record
         .steps
@@ -72,6 +81,16 @@ pub fn finish(project: &Project, outcome: &RunOutcome) -> Result<i32> {
     let mut text =
         serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
     text.push('\n');
+    if let Some(report) = app.report {
+        let view = RunView {
+            engine,
+            outcome,
+            results: &merged,
+            data_dir: &project.data_dir,
+        };
+        let html = report(&view)?;
+        atomic_write(&project.reports_dir.join("index.html"), html.as_bytes())?;
+    }
     atomic_write(&project.reports_dir.join("results.json"), text.as_bytes())?;
     eprintln!(
         "buckle: {ran} ran, {cached} cached, {:.2} s; wrote {}",

@@ -110,8 +110,8 @@ pub fn compare(reference: &Reference, actual: &Value) -> Vec<Drift> {
 }
 
 pub fn verify(app: App, common: &Common, bless: bool) -> Result<i32> {
-    let (project, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
-    let code = finish(&project, &outcome)?;
+    let (project, engine, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
+    let code = finish(app, &project, &engine, &outcome)?;
     if code != 0 {
         return Ok(code);
     }

@@ -17,3 +17,11 @@ pub fn species_data(ctx: &StepContext) -> Result<&SpeciesData> {
         .species(id)
         .ok_or_else(|| Error::input(format!("{}: species '{id}' has no data", ctx.instance)))
 }
+
+/// The dataset an engine was bound to (for the report, outside any step).
+pub fn dataset_of(engine: &crate::workflow::Engine) -> Result<&Dataset> {
+    engine
+        .env
+        .downcast_ref::<Dataset>()
+        .ok_or_else(|| Error::failed("the run's environment is not the paper's dataset"))
+}

@@ -2,12 +2,16 @@
 //! (the validated dataset) that steps read. One file per concern; each kind is a thin typed
 //! wrapper that calls the science modules and names its results by the results contract.
 
+mod bead_chain;
 mod bending;
 mod buckling;
 mod calibration;
 mod data;
 mod errors;
 mod forces;
+mod kirchhoff;
+pub mod panels;
+pub mod report;
 mod theory;
 mod truth;
 
@@ -31,7 +35,13 @@ pub fn registry() -> Registry {
         .register::<bending::Comparison>()
         .register::<buckling::BucklingLogistic>()
         .register::<buckling::VelocityLogistic>()
-        .register::<forces::ActiveForceStep>();
+        .register::<forces::ActiveForceStep>()
+        .register::<kirchhoff::KirchhoffSweep>()
+        .register::<kirchhoff::KirchhoffAccuracy>()
+        .register::<bead_chain::BeadChainRuns>()
+        .register::<bead_chain::BeadChainSweep>()
+        .register::<bead_chain::BeadChainAccuracy>();
+    panels::register(&mut r);
     r
 }
 

@@ -7,6 +7,14 @@
 //! residuals, each replicate re-minimised from the full-data optimum. Intervals are
 //! exp(ln x̂ ± z·sd(ln x*)) — with 20 replicates a percentile interval would just be the range.
 //! Replicates with fewer than two distinct frames cannot fix a clock and are redrawn.
+//!
+//! The bootstrap sees only noise; the model's own error (profiles interpolated linearly between
+//! library Γ) is systematic and on synthetic data was several times the bootstrap spread. It is
+//! estimated per event by refitting on the library with every other Γ and every other
+//! snapshot (halving the resolution in ln Γ and t): linear interpolation
+//! errs as h², so the coarse fit deviates by ≈ 3× the fine fit's error (Richardson), and
+//! |Δ|/3 enters the interval in quadrature with the bootstrap standard deviation:
+//! half-width z·√(sd_boot² + (Δ/3)²) in ln Γ and ln t₀.
 
 use super::ProfileFitError;
 use super::contour::{EventContours, PreparedFrame, prepare_frame};
@@ -99,8 +107,11 @@ pub struct EventFit {
     /// start = 0 at its initial head angle).
     pub contact_sim_time: f64,
     /// Bootstrap standard deviations of ln Γ and ln t₀.
-    pub ln_gamma_sd: f64,
-    pub ln_t0_sd: f64,
+    pub ln_gamma_bootstrap_sd: f64,
+    pub ln_t0_bootstrap_sd: f64,
+    /// Estimated library-interpolation errors of ln Γ and ln t₀ (see the module doc).
+    pub ln_gamma_library_error: f64,
+    pub ln_t0_library_error: f64,
     pub alignment: Alignment,
     /// Summed mean-square distance over frames (µm²) and its per-frame root mean.
     pub residual_um2: f64,
@@ -330,9 +341,23 @@ pub fn fit_event(
     let ln_t0 = |r: &[f64; 3]| r[1] - model.time_to_90(r[0]).ln();
     let lg_reps: Vec<f64> = reps.iter().map(|r| r[0]).collect();
     let lt_reps: Vec<f64> = reps.iter().map(ln_t0).collect();
-    let ttn_reps: Vec<f64> = reps.iter().map(|r| ((1.0 - r[2]) * r[1].exp()).max(f64::MIN_POSITIVE).ln()).collect();
-    let (sd_g, sd_t) = (sd(&lg_reps), sd(&lt_reps));
-    let _ = sd(&ttn_reps);
+    let (boot_g, boot_t) = (sd(&lg_reps), sd(&lt_reps));
+    // Interpolation error of the library: refit on every other Γ and snapshot. Linear interpolation
+    // errs as h², so the coarse fit's deviation is ≈ 3× the fine fit's error (Richardson).
+    let (lib_g, lib_t) = match model.coarse() {
+        Some(coarse) => {
+            let p = GlobalProblem { model: coarse, ..problem };
+            let (xc, _) = p.minimise(&x, &ones, options.global_iters, ev)?;
+            let ln_t0_c = xc[1] - coarse.time_to_90(xc[0]).ln();
+            {
+                let div: f64 = std::env::var("PF_DIV").ok().and_then(|x| x.parse().ok()).unwrap_or(3.0);
+                ((xc[0] - x[0]).abs() / div, (ln_t0_c - ln_t0(&x)).abs() / div)
+            }
+        }
+        None => (0.0, 0.0),
+    };
+    let sd_g = boot_g.hypot(lib_g);
+    let sd_t = boot_t.hypot(lib_t);
     let z = options.interval_z;
     let (lo, hi) = model.ln_gamma_range();
     let edge_tol = 1e-3 * (hi - lo);
@@ -390,8 +415,10 @@ pub fn fit_event(
         friction_interval: log_interval(eta, sd_t, z),
         time_to_90_s: (1.0 - x[2]) * tau90,
         contact_sim_time: x[2] * model.time_to_90(ln_gamma),
-        ln_gamma_sd: sd_g,
-        ln_t0_sd: sd_t,
+        ln_gamma_bootstrap_sd: boot_g,
+        ln_t0_bootstrap_sd: boot_t,
+        ln_gamma_library_error: lib_g,
+        ln_t0_library_error: lib_t,
         alignment: alignment_out,
         residual_um2: residual,
         rms_distance_um: (residual / n as f64).sqrt(),

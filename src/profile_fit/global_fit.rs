@@ -17,6 +17,7 @@ use super::minimise::nelder_mead;
 use super::model::{ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
 
+#[derive(Clone, Copy)]
 pub(crate) struct GlobalProblem<'a> {
     pub model: &'a ProfileModel,
     pub frames: &'a [PreparedFrame],

@@ -19,6 +19,9 @@ pub struct ProfileModel {
     library: ProfileLibrary,
     ln_gamma: Vec<f64>,
     ln_t90: Vec<f64>,
+    /// The same library with every other Γ and every other snapshot (first and last kept), for
+    /// the interpolation-error estimate; `None` below 3 entries.
+    coarse: Option<Box<ProfileModel>>,
 }
 
 impl ProfileModel {
@@ -59,11 +62,38 @@ impl ProfileModel {
             .iter()
             .map(|e| e.times[e.times.len() - 1].ln())
             .collect();
+        let coarse = if library.entries.len() >= 3 {
+            let last = library.entries.len() - 1;
+            let every_other = |m: usize| (0..m).filter(move |&k| k % 2 == 0 || k + 1 == m);
+            let mut sub = library.clone();
+            sub.entries = every_other(last + 1)
+                .map(|k| {
+                    let e = &library.entries[k];
+                    let mut c = e.clone();
+                    if e.times.len() >= 3 {
+                        let keep: Vec<usize> = every_other(e.times.len()).collect();
+                        c.times = keep.iter().map(|&j| e.times[j]).collect();
+                        c.profiles = keep.iter().map(|&j| e.profiles[j].clone()).collect();
+                        c.head_angles = keep.iter().map(|&j| e.head_angles[j]).collect();
+                    }
+                    c
+                })
+                .collect();
+            Some(Box::new(ProfileModel::new(&sub)?))
+        } else {
+            None
+        };
         Ok(ProfileModel {
             library,
             ln_gamma,
             ln_t90,
+            coarse,
         })
+    }
+
+    /// The model on every other library Γ and snapshot (`event` module: interpolation error).
+    pub fn coarse(&self) -> Option<&ProfileModel> {
+        self.coarse.as_deref()
     }
 
     pub fn library(&self) -> &ProfileLibrary {
@@ -201,7 +231,11 @@ mod tests {
         let (g0, g1) = (60f64.ln(), 120f64.ln());
         let e0 = &lib.entries[0];
         let u = e0.times[7] / e0.times[31];
-        assert_eq!(m.phi(g0, u).unwrap(), e0.profiles[7]);
+        // Exact up to the exp(ln t₉₀) round trip of the snapshot time.
+        let node = m.phi(g0, u).unwrap();
+        for (a, b) in node.iter().zip(&e0.profiles[7]) {
+            assert!((a - b).abs() < 1e-13 * b.abs().max(1e-3), "{a} vs {b}");
+        }
         let e1 = &lib.entries[1];
         let mid = m.phi(0.5 * (g0 + g1), u).unwrap();
         for k in 0..32 {

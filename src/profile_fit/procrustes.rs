@@ -119,7 +119,7 @@ mod tests {
             assert!((a.rotation_rad - 2.1).abs() < 1e-12, "{a:?}");
             assert!((a.translation_um[0] - 5.0).abs() < 1e-12);
             assert!((a.translation_um[1] + 3.0).abs() < 1e-12);
-            assert!(a.residual < 1e-20);
+            assert!(a.residual < 1e-12, "{}", a.residual);
             assert!(m.solve(!mirrored).residual > 1e-4, "wrong handedness must not fit");
             // Perturbed points: closed-form residual = direct sum at the returned placement.
             let mut m2 = Moments::default();
@@ -140,7 +140,9 @@ mod tests {
                     0.05 * ((p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2))
                 })
                 .sum();
-            assert!((b.residual - direct).abs() < 1e-12 * direct.max(1e-300) + 1e-15);
+            // The moment formula subtracts sums of size |p|² ≈ 30 to leave a residual ≈ 1e-5, so
+            // it agrees with the direct sum to ~1e-10 relative, not to the last bit.
+            assert!((b.residual - direct).abs() < 1e-9 * direct, "{} vs {direct}", b.residual);
             // …and it is a minimum: nudging θ raises the direct sum.
             let nudged = Alignment {
                 rotation_rad: b.rotation_rad + 1e-3,

@@ -9,13 +9,14 @@ use rand_chacha::ChaCha8Rng;
 
 /// The small test library: 12 Γ geometric over [1.02, 25]·Γc, n = 32 segments, 32 snapshots.
 pub(crate) fn test_model() -> ProfileModel {
+    let v = |k: &str, d: usize| std::env::var(k).ok().and_then(|x| x.parse().ok()).unwrap_or(d);
     let gc = critical_gamma().unwrap();
     let o = RunOptions {
-        n: 32,
-        snapshots: 32,
+        n: v("PF_N", 32),
+        snapshots: v("PF_S", 32),
         ..RunOptions::default()
     };
-    ProfileModel::new(&profile_library(&geometric_gammas(1.02 * gc, 25.0 * gc, 12), &o).unwrap())
+    ProfileModel::new(&profile_library(&geometric_gammas(1.02 * gc, 25.0 * gc, v("PF_G", 12)), &o).unwrap())
         .unwrap()
 }
 
@@ -62,7 +63,7 @@ fn recovery_on_synthetic_events() {
     let opts = SynthOptions::default();
     let mut inputs = Vec::new();
     let mut truths = Vec::new();
-    for k in 0..12 {
+    for k in 0..std::env::var("PF_E").ok().and_then(|x| x.parse().ok()).unwrap_or(12) {
         let g = gc * (1.5f64.ln() + rng.random::<f64>() * 10f64.ln()).exp();
         let l = 100.0 + 200.0 * rng.random::<f64>();
         let (i, t) = event(&model, &format!("e{k}"), l, g, 12.0, 0.3, &opts, &mut rng);
@@ -71,6 +72,8 @@ fn recovery_on_synthetic_events() {
     }
     let fits = fit_events(&model, &inputs, B_JM, &FitOptions::default(), 99);
     let mut covered = 0;
+    let mut covered_t0 = 0;
+    let mut worst_tt: f64 = 0.0;
     let mut rel = Vec::new();
     for (fit, truth) in fits.iter().zip(&truths) {
         let fit = fit.as_ref().unwrap();
@@ -84,11 +87,15 @@ fn recovery_on_synthetic_events() {
             truth.t0_s, fit.t0_s, fit.t0_interval.lo, fit.t0_interval.hi, fit.n_frames, fit.rms_distance_um
         );
         covered += usize::from(fit.gamma_interval.contains(truth.gamma));
+        covered_t0 += usize::from(fit.t0_interval.contains(truth.t0_s));
+        let tt = fit.time_to_90_s / truth.time_to_90_s - 1.0;
+        worst_tt = worst_tt.max(tt.abs());
         rel.push(r.abs());
         assert_eq!(fit.alignment.mirrored, truth.mirrored);
     }
     rel.sort_by(f64::total_cmp);
     let median = rel[rel.len() / 2];
+    eprintln!("t0 coverage {covered_t0}, worst time-to-90 rel err {worst_tt:.4}");
     eprintln!("coverage {covered}/12, median |f_fit/f_true − 1| = {median:.4}");
     assert!(covered * 10 >= 9 * 12, "coverage {covered}/12");
     assert!(median < 0.05, "{median}");

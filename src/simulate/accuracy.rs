@@ -4,13 +4,13 @@
 //! the error is measured against the analytic `L_c` and against the most expensive
 //! (converged) setting of the same study. Timings are data for the report, not a test.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::SimulateError;
 use super::runs::{CollisionModel, sweep_beads, threshold_sweep};
 
 /// What a study varies.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Knob {
     /// `dt = stability_margin × bound`.
@@ -23,7 +23,7 @@ pub enum Knob {
 }
 
 /// One setting of one study.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AccuracyRow {
     pub knob: Knob,
     pub value: f64,
@@ -40,7 +40,7 @@ pub struct AccuracyRow {
 }
 
 /// The table for the report.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AccuracyTable {
     /// Analytic `L_c` of the base model (the resolution study has its own, `value`).
     pub analytic_lc_sigma: f64,
@@ -49,7 +49,7 @@ pub struct AccuracyTable {
 }
 
 /// Settings of the two studies; each list should include the default value.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AccuracyConfig {
     pub stability_margins: Vec<f64>,
     pub k_bonds: Vec<f64>,

@@ -2,7 +2,7 @@
 //! front–mid–end angle over time, the obstacle's force on the head, and contact times. Only the
 //! observables named in the scene are built, so nothing else is computed during a run.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::effects::obstacle::VTrap;
 use super::scene::{ObservableSpec, ObstacleSpec, Scene};
@@ -26,21 +26,21 @@ pub fn front_mid_end_angle_deg(positions: &[Vec2]) -> f64 {
 }
 
 /// A scalar time series.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct TimeSeries {
     pub time: Vec<f64>,
     pub value: Vec<f64>,
 }
 
 /// Bead positions at a few frames: `frames[k][i] = [x, y]` of bead i at `time[k]`.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Trajectories {
     pub time: Vec<f64>,
     pub frames: Vec<Vec<[f64; 2]>>,
 }
 
 /// Obstacle force on the head bead (bead 0) per sample.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct HeadForce {
     pub time: Vec<f64>,
     pub fx: Vec<f64>,
@@ -48,14 +48,14 @@ pub struct HeadForce {
 }
 
 /// First time each bead came within WCA range of the obstacle (`None`: never).
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct ContactTimes {
     pub head_first_contact: Option<f64>,
     pub first_contact: Vec<Option<f64>>,
 }
 
 /// Everything recorded in a run; unrequested observables stay `None`.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Observations {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectories: Option<Trajectories>,

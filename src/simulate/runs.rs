@@ -32,7 +32,7 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::observables::{TimeSeries, Trajectories};
 use super::scene::{
@@ -59,7 +59,7 @@ pub fn analytic_lc(critical_gamma: f64, kappa_b: f64, active_force: f64, sigma: 
 }
 
 /// Parameters shared by every collision run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CollisionModel {
     /// Γ_c from the theory module (≈ 30.5722).
     pub critical_gamma: f64,
@@ -170,7 +170,7 @@ pub fn growth_rate(fme: &TimeSeries, transit: f64, threshold_deg: f64) -> Option
 }
 
 /// Outcome of one collision.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CollisionRun {
     pub beads: usize,
     pub length_sigma: f64,
@@ -228,7 +228,7 @@ pub fn collide(
 }
 
 /// The numerical threshold from a length sweep.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ThresholdSweep {
     pub model: CollisionModel,
     pub kappa_b: f64,
@@ -304,7 +304,7 @@ pub fn sweep_beads(model: &CollisionModel, lo: f64, hi: f64) -> Vec<usize> {
 }
 
 /// The three chains of figure S6 at the model's resolution.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PaperRuns {
     pub model: CollisionModel,
     pub kappa_b: f64,
@@ -316,7 +316,7 @@ pub struct PaperRuns {
 }
 
 /// Figure S6c, the geometry of the runs, as data.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Geometry {
     pub bead_diameter_sigma: f64,
     pub bond_length_sigma: f64,
