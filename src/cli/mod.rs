@@ -7,6 +7,7 @@ mod data;
 mod plan;
 pub mod project;
 pub mod run;
+mod simulate;
 mod verify;
 
 use std::any::Any;
@@ -132,6 +133,16 @@ pub enum Command {
         #[arg(long, default_value = "data")]
         out: PathBuf,
     },
+    /// Run one simulation scene outside the workflow and print its cost.
+    Simulate {
+        scene: PathBuf,
+        /// Write the observables (observables.json) here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the whole output as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Remove the cache.
     Clean {
         #[command(flatten)]
@@ -183,6 +194,9 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
         Command::Dag { format, common } => dag::dag(app, &common, format),
         Command::Verify { bless, common } => verify::verify(app, &common, bless),
         Command::Clean { common } => clean::clean(&common),
+        Command::Simulate { scene, out, json } => {
+            simulate::simulate_cmd(&scene, out.as_deref(), json)
+        }
         Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
         Command::Fetch { url, doi, out } => data::fetch_cmd(&url, &doi, &out),
     }

@@ -1,0 +1,54 @@
+//! `buckle simulate SCENE.yaml`: one scene outside the workflow; only the effects the scene
+//! names are assembled, only the observables it asks for are recorded.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::simulate::{Scene, SimulateError, run_scene};
+use crate::workflow::cache::atomic_write;
+
+pub fn simulate_cmd(scene_path: &Path, out: Option<&Path>, json: bool) -> Result<i32> {
+    let file = scene_path.display().to_string();
+    let text =
+        std::fs::read_to_string(scene_path).map_err(|e| Error::input(format!("{file}: {e}")))?;
+    let located = |e: SimulateError| match e {
+        SimulateError::SceneSyntax {
+            message,
+            line,
+            column,
+        } => Error::input(format!("{file}:{line}:{column}: {message}")),
+        SimulateError::SceneValue(m) => Error::input(format!("{file}: {m}")),
+        other => Error::failed(format!("{file}: {other}")),
+    };
+    let scene = Scene::from_yaml(&text).map_err(located)?;
+    let output = run_scene(&scene).map_err(located)?;
+    let observations = serde_json::to_string_pretty(&output.observations)
+        .map_err(|e| Error::failed(e.to_string()))?;
+    if let Some(dir) = out {
+        atomic_write(&dir.join("observables.json"), observations.as_bytes())?;
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string(&output).map_err(|e| Error::failed(e.to_string()))?
+        );
+    } else {
+        println!(
+            "{file}: {} beads, {} steps of dt = {:.3e} (bound {:.3e}, set by {}); effects: {}",
+            output.beads,
+            output.steps,
+            output.dt,
+            output.dt_stability_bound,
+            output.stiffest_effect,
+            output.effects.join(", ")
+        );
+        println!(
+            "wall time {:.3} s, {:.3e} bead-steps/s{}",
+            output.wall_time_s,
+            output.bead_steps_per_s,
+            out.map(|d| format!("; observables in {}", d.join("observables.json").display()))
+                .unwrap_or_default()
+        );
+    }
+    Ok(0)
+}

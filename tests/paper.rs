@@ -1,0 +1,189 @@
+//! The paper's binary on copies of the real project: bad data refused before any step runs,
+//! a third species flowing through with no code change, determinism across thread counts, and
+//! `verify` catching a perturbed result.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{buckle_bin, run, stderr};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("read_dir").flatten() {
+        let dest = to.join(e.file_name());
+        if e.path().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), &dest).expect("copy");
+        }
+    }
+}
+
+/// A copy of the project (workflow.yaml, data/, reports/reference) in a temp dir.
+fn project() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::copy(
+        repo().join("workflow.yaml"),
+        dir.path().join("workflow.yaml"),
+    )
+    .expect("workflow");
+    copy_dir(&repo().join("data"), &dir.path().join("data"));
+    if repo().join("reports/reference").exists() {
+        copy_dir(
+            &repo().join("reports/reference"),
+            &dir.path().join("reports/reference"),
+        );
+    }
+    dir
+}
+
+/// The statistics steps: cheap, and random (bootstraps, Monte Carlo), so a determinism check.
+const STATS: &[&str] = &[
+    "bending_comparison",
+    "logistic",
+    "velocity_logistic",
+    "active_force",
+];
+
+#[test]
+fn malformed_data_is_refused_before_any_step_runs() {
+    let corpus = repo().join("tests/data/malformed");
+    let mut n = 0;
+    for case in std::fs::read_dir(&corpus).expect("corpus").flatten() {
+        if !case.path().is_dir() {
+            continue;
+        }
+        let p = project();
+        std::fs::remove_dir_all(p.path().join("data")).expect("rm data");
+        copy_dir(&case.path(), &p.path().join("data"));
+        let _ = std::fs::remove_file(p.path().join("data/expect.txt"));
+        let expect = std::fs::read_to_string(case.path().join("expect.txt")).expect("expect.txt");
+        let o = run(&buckle_bin(), p.path(), &["run", "calibration"]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", case.path().display());
+        assert!(
+            err.contains(expect.trim()),
+            "{}: expected '{}' in {err}",
+            case.path().display(),
+            expect.trim()
+        );
+        assert!(
+            !p.path().join(".buckle/cache/entries").exists()
+                || std::fs::read_dir(p.path().join(".buckle/cache/entries"))
+                    .map(|d| d.count())
+                    .unwrap_or(0)
+                    == 0,
+            "{}: nothing may reach the cache",
+            case.path().display()
+        );
+        assert!(!p.path().join("reports/results.json").exists());
+        n += 1;
+    }
+    assert!(n >= 20, "corpus has {n} cases");
+}
+
+#[test]
+fn results_are_byte_identical_at_one_and_two_threads() {
+    let a = project();
+    let b = project();
+    let mut args = vec!["run", "--jobs", "1"];
+    args.extend_from_slice(STATS);
+    let o = run(&buckle_bin(), a.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    args[2] = "2";
+    let o = run(&buckle_bin(), b.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ra = std::fs::read(a.path().join("reports/results.json")).expect("a");
+    let rb = std::fs::read(b.path().join("reports/results.json")).expect("b");
+    assert_eq!(ra, rb);
+    // and a warm rerun (everything served from the cache) writes the same bytes again
+    let o = run(&buckle_bin(), b.path(), &args);
+    assert!(stderr(&o).contains(" 0 ran"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(b.path().join("reports/results.json")).expect("b"),
+        rb
+    );
+}
+
+#[test]
+fn a_third_species_needs_only_data() {
+    let p = project();
+    // The generator's spec with one more species of different truth; nothing else changes.
+    let spec = std::fs::read_to_string(p.path().join("data/synthetic.yaml")).expect("spec");
+    let third = repo().join("tests/data/third_species.yaml");
+    let extra = std::fs::read_to_string(&third).expect("third species spec fragment");
+    std::fs::write(
+        p.path().join("data/synthetic.yaml"),
+        format!("{spec}\n{extra}"),
+    )
+    .expect("write");
+    let o = run(&buckle_bin(), p.path(), &["synthesize"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plan = run(&buckle_bin(), p.path(), &["plan", "--json"]);
+    let rows: serde_json::Value = serde_json::from_slice(&plan.stdout).expect("plan json");
+    let ids: Vec<&str> = rows
+        .as_array()
+        .expect("array")
+        .iter()
+        .filter_map(|r| r["id"].as_str())
+        .collect();
+    assert!(ids.contains(&"logistic/phormidium_testum"), "{ids:?}");
+    let mut args = vec!["run"];
+    args.extend_from_slice(STATS);
+    let o = run(&buckle_bin(), p.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let results: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(p.path().join("reports/results.json")).expect("results"),
+    )
+    .expect("json");
+    let lc = results["species"]["phormidium_testum"]["critical_length_um"]["median"].as_f64();
+    assert!(lc.is_some_and(|v| v > 0.0), "{results}");
+}
+
+#[test]
+fn verify_passes_on_a_clean_run_and_fails_on_a_perturbed_result() {
+    let p = project();
+    // A workflow of the statistics steps only, so the test stays fast; CI verifies the whole.
+    let wf = std::fs::read_to_string(p.path().join("workflow.yaml")).expect("workflow");
+    let keep: Vec<&str> = ["critical_gamma", "calibration", "bending", "logistic"].to_vec();
+    let mut out = String::from("seed: 1\ndata: data\nsteps:\n");
+    for block in wf.split("\n  - id: ").skip(1) {
+        let id = block.lines().next().unwrap_or("").trim();
+        if keep.contains(&id) {
+            let body: Vec<&str> = block
+                .lines()
+                .take_while(|l| !l.trim_start().starts_with('#'))
+                .collect();
+            out.push_str(&format!("  - id: {}\n", body.join("\n")));
+        }
+    }
+    std::fs::write(p.path().join("workflow.yaml"), &out).expect("write");
+    let _ = std::fs::remove_dir_all(p.path().join("reports/reference"));
+    let o = run(&buckle_bin(), p.path(), &["verify", "--bless"]);
+    assert!(o.status.success(), "{}\n{out}", stderr(&o));
+    let o = run(&buckle_bin(), p.path(), &["verify"]);
+    assert!(o.status.success(), "clean run verifies: {}", stderr(&o));
+    let ref_path = p.path().join("reports/reference/results.json");
+    let mut reference: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&ref_path).expect("reference")).expect("json");
+    let lc =
+        &mut reference["results"]["species"]["oscillatoria_lutea"]["critical_length_um"]["median"];
+    *lc = serde_json::json!(lc.as_f64().unwrap_or(0.0) * (1.0 + 1e-6));
+    std::fs::write(
+        &ref_path,
+        serde_json::to_vec_pretty(&reference).expect("ser"),
+    )
+    .expect("write");
+    let o = run(&buckle_bin(), p.path(), &["verify"]);
+    assert_eq!(o.status.code(), Some(1), "drift exits 1: {}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("species.oscillatoria_lutea.critical_length_um.median"),
+        "{table}"
+    );
+}
