@@ -187,3 +187,78 @@ fn verify_passes_on_a_clean_run_and_fails_on_a_perturbed_result() {
         "{table}"
     );
 }
+
+/// Issue "statistics", acceptance: on the committed synthetic data every estimate recovers its
+/// synthetic truth (data/truth.json, written by the generator) within its own reported
+/// uncertainty — 2 standard errors where the step reports one; for the ensemble distributions
+/// of f, whose reported spread is the inter-quartile range, the truth's median must lie in it.
+#[test]
+fn estimates_recover_the_synthetic_truth_per_species() {
+    let p = project();
+    let mut args = vec!["run", "calibration"];
+    args.extend_from_slice(STATS);
+    let o = run(&buckle_bin(), p.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(p.path().join("reports/results.json")).expect("results"),
+    )
+    .expect("json");
+    let truth: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p.path().join("data/truth.json")).expect("truth"))
+            .expect("json");
+    let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let within = |what: &str, est: f64, se: f64, truth: f64| {
+        assert!(se.is_finite() && se > 0.0, "{what}: no uncertainty");
+        assert!(
+            (est - truth).abs() <= 2.0 * se,
+            "{what}: estimate {est} ± {se} misses truth {truth}"
+        );
+    };
+    let k = &r["calibration"]["pipette_k_nN_per_um"];
+    within(
+        "k",
+        num(&k["value"]),
+        num(&k["se"]),
+        num(&truth["pipette_k_nN_per_um"]),
+    );
+    for t in truth["species"].as_array().expect("species") {
+        let id = t["id"].as_str().expect("id");
+        let s = &r["species"][id];
+        let lc = &s["critical_length_um"];
+        within(
+            &format!("{id} Lc"),
+            num(&lc["median"]),
+            num(&lc["median_se"]),
+            num(&t["critical_length_um"]["median"]),
+        );
+        within(
+            &format!("{id} ΔLc"),
+            num(&lc["width"]),
+            num(&lc["width_se"]),
+            num(&t["critical_length_um"]["width"]),
+        );
+        let eta = &s["friction_nNs_per_um2"];
+        within(
+            &format!("{id} η"),
+            num(&eta["median"]),
+            num(&eta["median_se"]),
+            num(&t["friction_nNs_per_um2"]["median"]),
+        );
+        // B: standard error of a median, 1.2533·σ/√n with σ from the quartiles (IQR/1.349).
+        let b = &s["bending_modulus_Jm"];
+        let sigma = (num(&b["q3"]) - num(&b["q1"])) / 1.349;
+        let se = 1.2533 * sigma / num(&b["n_filaments"]).sqrt();
+        within(
+            &format!("{id} B"),
+            num(&b["median"]),
+            se,
+            num(&t["bending_modulus_Jm"]["median"]),
+        );
+        let f = &s["active_force_nN_per_um"];
+        let f_true = num(&t["active_force_nN_per_um"]["median"]);
+        assert!(
+            num(&f["q25"]) <= f_true && f_true <= num(&f["q75"]),
+            "{id} f: truth {f_true} outside {f}"
+        );
+    }
+}
