@@ -73,6 +73,24 @@ scenes:
     # Paper, SI Fig. S4: natural length distributions, "very broad", peaked near Lc.
     growth_distribution: {}
 
+  contours:
+    # Paper, "Profile analysis": contours were tracked "from the moment of impact until parts
+    # other than the head made contact with the confining walls", which "narrows down the
+    # available data substantially". ASSUMED: 12 % of buckled events stay clear (a few dozen
+    # per species, as in Figs. 4c, 4d).
+    tracked_fraction: 0.12
+    kirchhoff_buckling:
+      # Paper, Methods "Numerics and fitting": the library spans "just above the critical
+      # length up to L/Lc ~ 9"; events outside cannot be fitted against it.
+      min_gamma_over_critical: 1.1
+      max_length_ratio: 9.0
+    imaging:
+      # Paper, Methods "Buckling experiments": "time intervals of either 1 s, 10 s and 30 s".
+      frame_intervals_s: [1, 10, 30]
+      min_frames: 8                    # ASSUMED: enough frames to fit a time series
+      localisation_noise_um: 0.5       # ASSUMED: sub-pixel U-Net mid-lines at 6–10x
+      point_spacing_um: 2.0            # issue 6: "sample points along it every ~2 µm"
+
 species:
   - id: oscillatoria_lutea
     name: Oscillatoria lutea

@@ -12,6 +12,7 @@ pub mod dataset;
 pub mod error;
 pub mod figures;
 pub mod pipeline;
+pub mod profile_fit;
 pub mod report;
 pub mod simulate;
 pub mod stats;

@@ -29,6 +29,20 @@ pub struct CollisionDraw {
     pub n_events: usize,
     pub n_filaments: usize,
     pub n_buckled: usize,
+    /// Every event as drawn, for scenes that build on a collision (contours).
+    pub events: Vec<EventDraw>,
+}
+
+/// One drawn collision: what buckling.csv records plus the hidden threshold it was judged by.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventDraw {
+    pub event: String,
+    pub length_um: f64,
+    /// The filament's true free gliding speed (the CSV holds a noisy measurement of it).
+    pub v0_um_s: f64,
+    pub buckled: bool,
+    /// T_ij: this observation buckles iff L > T_ij; for it, Γ = Γc·(L/T_ij)³.
+    pub threshold_um: f64,
 }
 
 /// buckling.csv text for one species, or None if the length window cannot be sampled.
@@ -49,6 +63,7 @@ pub fn buckling_csv(
         n_events: 0,
         n_filaments: 0,
         n_buckled: 0,
+        events: Vec::new(),
     };
     while draw.n_events < truth.events {
         draw.n_filaments += 1;
@@ -81,11 +96,20 @@ pub fn buckling_csv(
                 }
             };
             let obstacle = &scene.obstacles[rng.random_range(0..scene.obstacles.len())];
+            let event = format!("c{:04}", draw.n_events);
             let _ = writeln!(
                 csv,
-                "c{:04},f{filament:03},{length_um:.1},{velocity_um_s:.3},{},{obstacle}",
-                draw.n_events, buckled as u8
+                "{event},f{filament:03},{length_um:.1},{velocity_um_s:.3},{},{obstacle}",
+                buckled as u8
             );
+            draw.events.push(EventDraw {
+                event,
+                // as written (one decimal), so contours and buckling.csv agree on L
+                length_um: (length_um * 10.0).round() / 10.0,
+                v0_um_s,
+                buckled,
+                threshold_um,
+            });
         }
     }
     Some((csv, draw))

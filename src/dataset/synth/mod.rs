@@ -10,6 +10,7 @@
 pub mod bending;
 pub mod calibration;
 pub mod collisions;
+pub mod contours;
 pub mod lengths;
 pub mod output;
 pub mod sampling;
@@ -21,19 +22,22 @@ use std::path::Path;
 
 use super::error::DatasetError;
 use super::hash::sha256_hex;
-use super::load::{BENDING_FILE, BUCKLING_FILE, CALIBRATION_FILE, LENGTHS_FILE};
+use super::load::{BENDING_FILE, BUCKLING_FILE, CALIBRATION_FILE, CONTOURS_FILE, LENGTHS_FILE};
 use super::manifest::{MANIFEST_FILE, Manifest, Source, SourceKind};
 use super::schema::SpeciesEntry;
 pub use spec::{SyntheticSpec, read_spec};
 pub use truth::{SpeciesTruth, SyntheticTruth};
 
+/// Per-event truth of the contours scene, inside each species folder.
+pub const CONTOURS_TRUTH_FILE: &str = "contours_truth.json";
+
 /// Where the truth goes, inside the output directory.
 pub const TRUTH_FILE: &str = "truth.json";
 
 /// Generates the dataset of `spec_path` into `out_dir` (atomically) and returns its truth.
-/// `critical_gamma` is Γc ≈ 30.5722 (from the theory module); it only enters the truth
-/// (f = Γc B/Lc³), never the CSVs, whose buckling outcomes follow the critical-length
-/// distribution directly.
+/// `critical_gamma` is Γc ≈ 30.5722 (from the theory module); it enters the truth
+/// (f = Γc B/Lc³) and the contours (each event's Γ = Γc·(L/T)³), never the buckling outcomes,
+/// which follow the critical-length distribution directly.
 pub fn synthesize(
     spec_path: &Path,
     out_dir: &Path,
@@ -87,6 +91,23 @@ pub fn synthesize(
             format!("{}/{BUCKLING_FILE}", species.id),
             buckling_csv.into_bytes(),
         ));
+        if let Some(scene) = &spec.scenes.contours {
+            let made = contours::contours_csv(
+                spec.seed,
+                scene,
+                species,
+                &collision_draw.events,
+                critical_gamma,
+            )
+            .map_err(|m| DatasetError::spec(spec_path, format!("{}: contours: {m}", species.id)))?;
+            if let Some((csv, truth_json)) = made {
+                files.push((format!("{}/{CONTOURS_FILE}", species.id), csv.into_bytes()));
+                files.push((
+                    format!("{}/{CONTOURS_TRUTH_FILE}", species.id),
+                    truth_json.into_bytes(),
+                ));
+            }
+        }
         let mut lengths_written = false;
         if let (Some(scene), Some(truth)) = (&spec.scenes.lengths, &species.lengths) {
             let csv =
@@ -173,7 +194,10 @@ mod tests {
     use std::path::PathBuf;
 
     /// Γc of Sekimoto et al. (1995) as quoted by the paper; the CSVs do not depend on it.
-    const CRITICAL_GAMMA: f64 = 30.5722;
+    /// Γc as `buckle synthesize` passes it: computed, not the paper's rounded digits.
+    fn critical_gamma() -> f64 {
+        crate::theory::critical_gamma().unwrap()
+    }
 
     fn committed_spec() -> PathBuf {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/synthetic.yaml")
@@ -181,7 +205,7 @@ mod tests {
 
     fn generate(spec: &Path) -> (tempfile::TempDir, SyntheticTruth) {
         let dir = tempfile::tempdir().unwrap();
-        let truth = synthesize(spec, &dir.path().join("data"), CRITICAL_GAMMA).unwrap();
+        let truth = synthesize(spec, &dir.path().join("data"), critical_gamma()).unwrap();
         (dir, truth)
     }
 
@@ -234,9 +258,6 @@ mod tests {
         let fresh_files = all_files(&fresh.path().join("data"));
         let committed_files = all_files(&committed);
         for (rel, hash) in &fresh_files {
-            if rel == TRUTH_FILE {
-                continue; // depends on the Γc the CLI passes, checked separately
-            }
             assert_eq!(
                 committed_files.get(rel),
                 Some(hash),
@@ -300,7 +321,7 @@ mod tests {
         let spec_path = dir.path().join("three.yaml");
         std::fs::write(&spec_path, serde_yaml::to_string(&spec).unwrap()).unwrap();
         let out = dir.path().join("data");
-        let truth = synthesize(&spec_path, &out, CRITICAL_GAMMA).unwrap();
+        let truth = synthesize(&spec_path, &out, critical_gamma()).unwrap();
         let data = load_dataset(&out).unwrap();
         assert_eq!(data.species.len(), 3);
         assert_eq!(
@@ -505,7 +526,7 @@ mod tests {
         std::fs::create_dir_all(staging.join("junk_species")).unwrap();
         std::fs::write(staging.join("junk_species/buckling.csv"), "half-written").unwrap();
         let out = dir.path().join("data");
-        synthesize(&committed_spec(), &out, CRITICAL_GAMMA).unwrap();
+        synthesize(&committed_spec(), &out, critical_gamma()).unwrap();
         assert!(!staging.exists());
         assert!(!out.join("junk_species").exists());
         assert!(load_dataset(&out).is_ok());
@@ -520,7 +541,7 @@ mod tests {
             .replace("copula_rho: 0.8", "copula_rho: 1.5");
         std::fs::write(&spec, text).unwrap();
         let out = dir.path().join("data");
-        let err = synthesize(&spec, &out, CRITICAL_GAMMA).unwrap_err();
+        let err = synthesize(&spec, &out, critical_gamma()).unwrap_err();
         assert!(err.to_string().contains("copula_rho"), "{err}");
         assert!(!out.exists());
     }

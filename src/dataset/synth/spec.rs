@@ -41,6 +41,37 @@ pub struct Scenes {
     pub collisions: CollisionScene,
     #[serde(default)]
     pub lengths: Option<LengthScene>,
+    #[serde(default)]
+    pub contours: Option<ContourScene>,
+}
+
+/// Scene `contours` (see `synth::contours`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContourScene {
+    /// Fraction of buckled events whose contour stays clear of the walls and is tracked.
+    pub tracked_fraction: f64,
+    pub kirchhoff_buckling: KirchhoffBuckling,
+    pub imaging: ContourImaging,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KirchhoffBuckling {
+    /// Events with Γ/Γc below this are too slow to be tracked to 90°.
+    pub min_gamma_over_critical: f64,
+    /// Events with L/T above this lie beyond the profile library.
+    pub max_length_ratio: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContourImaging {
+    /// The experiment's frame intervals; the coarsest giving `min_frames` is used.
+    pub frame_intervals_s: Vec<f64>,
+    pub min_frames: usize,
+    pub localisation_noise_um: f64,
+    pub point_spacing_um: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
