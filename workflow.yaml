@@ -69,3 +69,123 @@ steps:
   - id: bead_chain_accuracy
     kind: bead_chain_accuracy
     needs: [critical_gamma]
+
+    # Methods, "Numerics and fitting": contours fitted against the profile library, giving f and
+  # η per event with the species median B (figures 4, S3); skipped where no contours.csv.
+  - id: profile_fits
+    kind: profile_fits
+    per: species
+    needs: [kirchhoff_sweep, bending]
+    params: {bootstrap: 20}
+
+# --- panels ---
+  # One step per figure panel; the step id is the panel id, so `buckle run fig3b` computes only
+  # what panel 3b draws. Kinds are in src/pipeline/panels/ (one per paper figure).
+  - id: fig1a
+    kind: fig1_panel
+    needs: [critical_gamma, kirchhoff_sweep, logistic/kamptonema_animale]
+    params: {panel: 1a, species: [kamptonema_animale]}
+  - id: fig1b
+    kind: fig1_panel
+    needs: [critical_gamma, kirchhoff_sweep, logistic/oscillatoria_lutea]
+    params: {panel: 1b, species: [oscillatoria_lutea]}
+  - id: fig1c
+    kind: fig1_panel
+    params: {panel: 1c}
+  - id: fig1d
+    kind: fig1_panel
+    params: {panel: 1d}
+
+  - id: fig2a
+    kind: fig2_panel
+    needs: [bending/kamptonema_animale]
+    params: {panel: 2a, species: [kamptonema_animale]}
+  - id: fig2b
+    kind: fig2_panel
+    needs: [bending, bending_comparison]
+    params: {panel: 2b}
+
+  - id: fig3a
+    kind: fig3_panel
+    needs: [critical_gamma, kirchhoff_sweep, logistic/kamptonema_animale]
+    params: {panel: 3a, species: [kamptonema_animale]}
+  - id: fig3b
+    kind: fig3_panel
+    needs: [logistic/oscillatoria_lutea]
+    params: {panel: 3b, species: [oscillatoria_lutea]}
+  - id: fig3c
+    kind: fig3_panel
+    needs: [logistic/kamptonema_animale]
+    params: {panel: 3c, species: [kamptonema_animale]}
+  - id: fig3d
+    kind: fig3_panel
+    needs: [logistic]
+    params: {panel: 3d}
+  - id: fig3e
+    kind: fig3_panel
+    needs: [velocity_logistic/oscillatoria_lutea]
+    params: {panel: 3e, species: [oscillatoria_lutea]}
+  - id: fig3f
+    kind: fig3_panel
+    needs: [velocity_logistic/kamptonema_animale]
+    params: {panel: 3f, species: [kamptonema_animale]}
+  - id: fig3g
+    kind: fig3_panel
+    needs: [logistic, velocity_logistic]
+    params: {panel: 3g}
+
+  - id: figS1a
+    kind: figs1_panel
+    needs: [calibration]
+    params: {panel: S1a}
+  - id: figS1b
+    kind: figs1_panel
+    needs: [bending/kamptonema_animale]
+    params: {panel: S1b, species: [kamptonema_animale]}
+  - id: figS1c
+    kind: figs1_panel
+    needs: [bending/kamptonema_animale]
+    params: {panel: S1c, species: [kamptonema_animale]}
+  - id: figS1d
+    kind: figs1_panel
+    needs: [bending/kamptonema_animale]
+    params: {panel: S1d, species: [kamptonema_animale]}
+
+  - id: figS2
+    kind: figs2_panel
+    needs: [critical_gamma, kirchhoff_sweep, logistic]
+    params: {panel: S2}
+
+  - id: figS4
+    kind: figs4_panel
+    needs: [logistic]
+    params: {panel: S4, species: [kamptonema_animale, oscillatoria_lutea]}
+
+  - id: figS5a
+    kind: figs5_panel
+    needs: [critical_gamma, kirchhoff_sweep]
+    params: {panel: S5a}
+  - id: figS5b
+    kind: figs5_panel
+    needs: [critical_gamma, kirchhoff_sweep]
+    params: {panel: S5b}
+  - id: figS5c
+    kind: figs5_panel
+    needs: [critical_gamma, kirchhoff_sweep]
+    params: {panel: S5c}
+  - id: figS5d
+    kind: figs5_panel
+    needs: [critical_gamma, kirchhoff_sweep]
+    params: {panel: S5d}
+
+  - id: figS6a
+    kind: figs6_panel
+    needs: [bead_chain_runs]
+    params: {panel: S6a}
+  - id: figS6b
+    kind: figs6_panel
+    needs: [bead_chain_runs]
+    params: {panel: S6b}
+  - id: figS6c
+    kind: figs6_panel
+    params: {panel: S6c}

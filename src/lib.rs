@@ -6,6 +6,9 @@
 //! `stats`, `analysis`, `simulate`, `figures`, `report`, and [`cli`], which wires them to the
 //! `buckle` command.
 
+// Units are part of names where values cross a boundary (`bending_modulus_Jm`, `force_nN`).
+#![allow(non_snake_case)]
+
 pub mod analysis;
 pub mod cli;
 pub mod dataset;

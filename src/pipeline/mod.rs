@@ -11,6 +11,7 @@ mod errors;
 mod forces;
 mod kirchhoff;
 pub mod panels;
+mod profile_fits;
 pub mod report;
 mod theory;
 mod truth;
@@ -40,7 +41,8 @@ pub fn registry() -> Registry {
         .register::<kirchhoff::KirchhoffAccuracy>()
         .register::<bead_chain::BeadChainRuns>()
         .register::<bead_chain::BeadChainSweep>()
-        .register::<bead_chain::BeadChainAccuracy>();
+        .register::<bead_chain::BeadChainAccuracy>()
+        .register::<profile_fits::ProfileFits>();
     panels::register(&mut r);
     r
 }

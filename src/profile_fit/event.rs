@@ -10,15 +10,18 @@
 //!
 //! The bootstrap sees only noise; the model's own error (profiles interpolated linearly between
 //! library Γ) is systematic and on synthetic data was several times the bootstrap spread. It is
-//! estimated per event by refitting on the library with every other Γ and every other
-//! snapshot (halving the resolution in ln Γ and t): linear interpolation
-//! errs as h², so the coarse fit deviates by ≈ 3× the fine fit's error (Richardson), and
-//! |Δ|/3 enters the interval in quadrature with the bootstrap standard deviation:
+//! estimated per event by refitting on two half-resolution libraries (even and odd Γ entries,
+//! every other snapshot; two, because a single one is blind when the truth sits near one of
+//! its nodes): linear interpolation errs as h², so a coarse fit deviates by ≈ 3× the fine
+//! fit's error (Richardson), and the larger |Δ|/3 enters the interval in quadrature with the
+//! bootstrap standard deviation:
 //! half-width z·√(sd_boot² + (Δ/3)²) in ln Γ and ln t₀.
 
 use super::ProfileFitError;
 use super::contour::{EventContours, PreparedFrame, prepare_frame};
-use super::frame_fit::{FrameFit, grid_search, outliers, point_distances, refine_frame};
+use super::frame_fit::{
+    FrameFit, grid_search, outliers, point_distances, refine_frame, spike_mask,
+};
 use super::global_fit::{GlobalProblem, frame_fraction, start_from_frames};
 use super::model::ProfileModel;
 use super::procrustes::Alignment;
@@ -170,7 +173,10 @@ fn validate(
     o: &FitOptions,
 ) -> Result<(), ProfileFitError> {
     let ev = &contours.event;
-    for (name, x) in [("length_um", length_um), ("bending_modulus_Jm", bending_modulus_jm)] {
+    for (name, x) in [
+        ("length_um", length_um),
+        ("bending_modulus_Jm", bending_modulus_jm),
+    ] {
         if !(x.is_finite() && x > 0.0) {
             return Err(ProfileFitError::InvalidInput {
                 what: "fit_event",
@@ -189,7 +195,10 @@ fn validate(
         if !(pair[1].time_s > pair[0].time_s) {
             return Err(ProfileFitError::BadContours {
                 event: ev.clone(),
-                why: format!("frame {} is not later than frame {}", pair[1].frame, pair[0].frame),
+                why: format!(
+                    "frame {} is not later than frame {}",
+                    pair[1].frame, pair[0].frame
+                ),
             });
         }
     }
@@ -227,10 +236,18 @@ pub fn fit_event(
     let gc = critical_gamma()?;
     // Centre all points on their mean: the closed-form alignment then works with moments of
     // size ~L² instead of (field + L)², keeping cancellation harmless.
-    let count = contours.frames.iter().map(|f| f.points_um.len()).sum::<usize>() as f64;
-    let offset = contours.frames.iter().flat_map(|f| &f.points_um).fold([0.0, 0.0], |a, p| {
-        [a[0] + p[0] / count, a[1] + p[1] / count]
-    });
+    let count = contours
+        .frames
+        .iter()
+        .map(|f| f.points_um.len())
+        .sum::<usize>() as f64;
+    let offset = contours
+        .frames
+        .iter()
+        .flat_map(|f| &f.points_um)
+        .fold([0.0, 0.0], |a, p| {
+            [a[0] + p[0] / count, a[1] + p[1] / count]
+        });
     let prepare = |f: &super::contour::MeasuredFrame, keep: &[bool]| {
         let p = prepare_frame(f, offset, keep).ok_or_else(|| ProfileFitError::TooFewPoints {
             event: ev.to_string(),
@@ -250,10 +267,20 @@ pub fn fit_event(
         }
         Ok(p)
     };
+    let masks: Vec<Vec<bool>> = contours
+        .frames
+        .iter()
+        .map(|f| spike_mask(&f.points_um, options.outlier_sigmas, length_um))
+        .collect();
+    let mut n_outliers: usize = masks
+        .iter()
+        .map(|m| m.iter().filter(|k| !**k).count())
+        .sum();
     let mut prepared: Vec<PreparedFrame> = contours
         .frames
         .iter()
-        .map(|f| prepare(f, &vec![true; f.points_um.len()]))
+        .zip(&masks)
+        .map(|(f, m)| prepare(f, m))
         .collect::<Result<_, _>>()?;
 
     // Per-frame grid search; the event's handedness is the one with the smaller summed
@@ -267,22 +294,44 @@ pub fn fit_event(
     let h = usize::from(mirrored);
 
     // Refine each frame, reject outlier points against it, and refine again if any went.
-    let mut n_outliers = 0;
     let mut frame_fits = Vec::with_capacity(prepared.len());
     for (k, (frame, grid)) in contours.frames.iter().zip(&grids).enumerate() {
         let start = (grid[h].0, grid[h].1);
-        let mut fit = refine_frame(model, &prepared[k], length_um, mirrored, start, gc, options.frame_iters)?;
+        let mut fit = refine_frame(
+            model,
+            &prepared[k],
+            length_um,
+            mirrored,
+            start,
+            gc,
+            options.frame_iters,
+        )?;
         let lg = fit.gamma.ln();
-        let d = point_distances(model, &prepared[k], length_um, lg, fit.time_fraction, &fit.alignment)?;
+        let d = point_distances(
+            model,
+            &prepared[k],
+            length_um,
+            lg,
+            fit.time_fraction,
+            &fit.alignment,
+        )?;
         let bad = outliers(&d, options.outlier_sigmas, length_um);
         if !bad.is_empty() {
-            let mut keep = vec![true; frame.points_um.len()];
+            let mut keep = masks[k].clone();
             for j in &bad {
                 keep[prepared[k].index[*j]] = false;
             }
             n_outliers += bad.len();
             prepared[k] = prepare(frame, &keep)?;
-            fit = refine_frame(model, &prepared[k], length_um, mirrored, (lg, fit.time_fraction), gc, options.frame_iters)?;
+            fit = refine_frame(
+                model,
+                &prepared[k],
+                length_um,
+                mirrored,
+                (lg, fit.time_fraction),
+                gc,
+                options.frame_iters,
+            )?;
         }
         frame_fits.push(fit);
     }
@@ -342,20 +391,18 @@ pub fn fit_event(
     let lg_reps: Vec<f64> = reps.iter().map(|r| r[0]).collect();
     let lt_reps: Vec<f64> = reps.iter().map(ln_t0).collect();
     let (boot_g, boot_t) = (sd(&lg_reps), sd(&lt_reps));
-    // Interpolation error of the library: refit on every other Γ and snapshot. Linear interpolation
-    // errs as h², so the coarse fit's deviation is ≈ 3× the fine fit's error (Richardson).
-    let (lib_g, lib_t) = match model.coarse() {
-        Some(coarse) => {
-            let p = GlobalProblem { model: coarse, ..problem };
-            let (xc, _) = p.minimise(&x, &ones, options.global_iters, ev)?;
-            let ln_t0_c = xc[1] - coarse.time_to_90(xc[0]).ln();
-            {
-                let div: f64 = std::env::var("PF_DIV").ok().and_then(|x| x.parse().ok()).unwrap_or(3.0);
-                ((xc[0] - x[0]).abs() / div, (ln_t0_c - ln_t0(&x)).abs() / div)
-            }
-        }
-        None => (0.0, 0.0),
-    };
+    // Interpolation error of the library (module doc): the larger of the two coarse refits.
+    let (mut lib_g, mut lib_t) = (0.0f64, 0.0f64);
+    for coarse in model.coarse() {
+        let p = GlobalProblem {
+            model: coarse,
+            ..problem
+        };
+        let (xc, _) = p.minimise(&x, &ones, options.global_iters, ev)?;
+        let ln_t0_c = xc[1] - coarse.time_to_90(xc[0]).ln();
+        lib_g = lib_g.max((xc[0] - x[0]).abs() / 3.0);
+        lib_t = lib_t.max((ln_t0_c - ln_t0(&x)).abs() / 3.0);
+    }
     let sd_g = boot_g.hypot(lib_g);
     let sd_t = boot_t.hypot(lib_t);
     let z = options.interval_z;
@@ -445,7 +492,33 @@ pub fn fit_events(
         .map(|(k, e)| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(k as u64);
-            fit_event(model, &e.contours, e.length_um, bending_modulus_Jm, options, &mut rng)
+            fit_event(
+                model,
+                &e.contours,
+                e.length_um,
+                bending_modulus_Jm,
+                options,
+                &mut rng,
+            )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::units::{activity_gamma, time_scale_s};
+
+    /// f = ΓB/L³ and η = t₀B/L⁴ invert `theory::units::{activity_gamma, time_scale_s}` (an
+    /// independent implementation of the same unit conversions); hand value: Γ = 100,
+    /// L = 100 µm, B = 1e-16 J·m → f = 100·1e-16/1e-12 N/m = 1e-2 N/m = 10 nN/µm.
+    #[test]
+    fn force_and_friction_units() {
+        assert!((active_force_from_gamma(100.0, 100.0, 1e-16) - 10.0).abs() < 1e-12);
+        let (l, b) = (173.0, 1.3e-16);
+        let f = active_force_from_gamma(250.0, l, b);
+        assert!((activity_gamma(l, b, f).unwrap() - 250.0).abs() < 1e-9);
+        let eta = friction_from_time_scale(42.0, l, b);
+        assert!((time_scale_s(l, b, eta).unwrap() - 42.0).abs() < 1e-10);
+    }
 }

@@ -86,7 +86,8 @@ fn frame_cost(
         return f64::INFINITY;
     }
     let base = m.solve(mirrored).residual;
-    let excess = (lo - x[0]).max(0.0) + (x[0] - hi).max(0.0) + (-x[1]).max(0.0) + (x[1] - 1.0).max(0.0);
+    let excess =
+        (lo - x[0]).max(0.0) + (x[0] - hi).max(0.0) + (-x[1]).max(0.0) + (x[1] - 1.0).max(0.0);
     base + penalty(excess, base)
 }
 
@@ -179,6 +180,52 @@ pub(crate) fn outliers(distances: &[f64], k: f64, length_um: f64) -> Vec<usize> 
     }
 }
 
+/// Spikes: points far from the midpoint of their neighbours, found before any fit because a
+/// spike also corrupts the chord-length arclength of every later point. For noise σ per
+/// coordinate, p_j − (p_{j−1}+p_{j+1})/2 has σ√1.5 per coordinate, so its length has median
+/// 1.44σ; a point beyond `k`·σ̂·√1.5 (floor 1e-3·L) is removed, the largest first, and its
+/// neighbours re-tested, at most 10% of the points. End points are left to the model-based
+/// test. Returns a keep mask.
+pub(crate) fn spike_mask(points: &[[f64; 2]], k: f64, length_um: f64) -> Vec<bool> {
+    let m = points.len();
+    let mut keep = vec![true; m];
+    if m < 7 || !k.is_finite() {
+        return keep;
+    }
+    let kept_neighbours = |keep: &[bool], j: usize| -> Option<(usize, usize)> {
+        let a = (0..j).rev().find(|&i| keep[i])?;
+        let b = (j + 1..m).find(|&i| keep[i])?;
+        Some((a, b))
+    };
+    let spike = |keep: &[bool], j: usize| -> f64 {
+        match kept_neighbours(keep, j) {
+            Some((a, b)) => {
+                let mid = [
+                    0.5 * (points[a][0] + points[b][0]),
+                    0.5 * (points[a][1] + points[b][1]),
+                ];
+                (points[j][0] - mid[0]).hypot(points[j][1] - mid[1])
+            }
+            None => 0.0,
+        }
+    };
+    let mut d: Vec<f64> = (1..m - 1).map(|j| spike(&keep, j)).collect();
+    d.sort_by(f64::total_cmp);
+    let sigma = d[d.len() / 2] / (1.5f64.sqrt() * (2.0 * std::f64::consts::LN_2).sqrt());
+    let threshold = (k * sigma * 1.5f64.sqrt()).max(1e-3 * length_um);
+    for _ in 0..m / 10 {
+        let (j, dj) = (1..m - 1)
+            .filter(|&j| keep[j])
+            .map(|j| (j, spike(&keep, j)))
+            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+        if dj <= threshold {
+            break;
+        }
+        keep[j] = false;
+    }
+    keep
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,5 +248,24 @@ mod tests {
             *x = 9.0;
         }
         assert!(outliers(&d, 6.0, 100.0).is_empty());
+    }
+
+    /// A gently curved line of 60 points with ±0.1 alternating jitter and two 10 µm spikes:
+    /// exactly the spikes are masked; without spikes nothing is.
+    #[test]
+    fn spike_rule() {
+        let mut pts: Vec<[f64; 2]> = (0..60)
+            .map(|j| {
+                let s = 2.0 * j as f64;
+                let jitter = if j % 2 == 0 { 0.1 } else { -0.1 } * ((j % 3) as f64 + 0.5);
+                [s, 0.002 * s * s + jitter]
+            })
+            .collect();
+        assert!(spike_mask(&pts, 6.0, 120.0).iter().all(|k| *k));
+        pts[17][1] += 10.0;
+        pts[40][0] -= 10.0;
+        let keep = spike_mask(&pts, 6.0, 120.0);
+        let gone: Vec<usize> = (0..60).filter(|&j| !keep[j]).collect();
+        assert_eq!(gone, vec![17, 40]);
     }
 }

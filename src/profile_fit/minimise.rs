@@ -40,8 +40,9 @@ pub(crate) fn nelder_mead<F: Fn(&[f64]) -> f64>(
             v[i] += h;
             simplex.push(v);
         }
-        // Absolute tolerance on the spread of simplex costs, relative to the cost level.
-        let tol = 1e-12 * best.abs().max(1e-300);
+        // Stop when the simplex costs agree to 1e-9 of the cost level: near a quadratic minimum that
+        // puts the parameters within ~3e-5 (relative) of it, far below the bootstrap spread.
+        let tol = 1e-9 * best.abs().max(1e-300);
         let solver = NelderMead::new(simplex)
             .with_sd_tolerance(tol)
             .map_err(|e| e.to_string())?;
@@ -77,9 +78,17 @@ mod tests {
             2000,
         )
         .unwrap();
-        assert!((x[0] - 1.0).abs() < 1e-4 && (x[1] - 1.0).abs() < 1e-4 && f < 1e-8, "{x:?}");
-        let (x, _) =
-            nelder_mead(|p| p[0].abs() + (p[1] - 2.0).abs(), &[1.0, 1.0], &[0.3, 0.3], 500).unwrap();
+        assert!(
+            (x[0] - 1.0).abs() < 1e-4 && (x[1] - 1.0).abs() < 1e-4 && f < 1e-8,
+            "{x:?}"
+        );
+        let (x, _) = nelder_mead(
+            |p| p[0].abs() + (p[1] - 2.0).abs(),
+            &[1.0, 1.0],
+            &[0.3, 0.3],
+            500,
+        )
+        .unwrap();
         assert!(x[0].abs() < 1e-5 && (x[1] - 2.0).abs() < 1e-5, "{x:?}");
         assert!(nelder_mead(|_| f64::NAN, &[0.0], &[1.0], 10).is_err());
     }

@@ -10,7 +10,7 @@
 //! - [`frame_fit`], [`global_fit`], [`event`]: per-frame fit, global fit, bootstrap, forces;
 //! - [`accuracy`]: fit error against synthetic truth versus wall time.
 
-// pub mod accuracy;
+pub mod accuracy;
 pub mod contour;
 mod error;
 pub mod event;
@@ -26,9 +26,9 @@ mod tests;
 pub use contour::{EventContours, MeasuredFrame, group_events};
 pub use error::ProfileFitError;
 pub use event::{
-    EventFit, EventInput, FitOptions, FrameOverlay, Interval, active_force_from_gamma,
-    fit_event, fit_events, friction_from_time_scale,
+    EventFit, EventInput, FitOptions, FrameOverlay, Interval, active_force_from_gamma, fit_event,
+    fit_events, friction_from_time_scale,
 };
 pub use frame_fit::FrameFit;
-pub use model::ProfileModel;
+pub use model::{ProfileModel, fit_gammas};
 pub use synth::{ContourTruth, EventTruthSpec, ImagingSpec, SynthOptions, synthetic_contours};

@@ -3,30 +3,40 @@
 //!
 //! Time is measured as the fraction u = t / t₉₀(Γ) of the time to a head angle of 90°, so
 //! every library entry spans u ∈ [0, 1] and all entries agree at u = 1 (head angle 90°).
-//! Between two library activities Γ_i < Γ < Γ_{i+1}, φ(s) is blended linearly in ln Γ at the
-//! same u, and ln t₉₀ is interpolated linearly in ln Γ. Within an entry, φ is linear in t
+//! Between two library activities Γ_i < Γ < Γ_{i+1}, φ(s) is blended linearly in Γ at the
+//! same u, and ln t₉₀ linearly in ln(Γ − Γc). Both choices are exact to first order near the
+//! threshold, where the buckling mode is the critical mode plus O(Γ − Γc) and the growth rate
+//! λ ∝ Γ − Γc makes t₉₀ a power of Γ − Γc; far above Γc they coincide with interpolation in
+//! ln Γ. (Blending in ln Γ and t₉₀ in ln Γ was tried first: at Γ = 1.1Γc it biased Γ by 4% and
+//! t₀ by 30%, outside the bootstrap interval.) Within an entry, φ is linear in t
 //! between snapshots (`ProfileLibrary::profile`) and the contour x(s) is the piecewise-linear
 //! polyline through the segment ends (`contour_xy`), so it is linear in s as well.
 //! Outside [Γ_min, Γ_max] and u ∈ [0, 1] the model is clamped; the minimisers add a penalty
 //! there (see `penalty`).
 
 use super::ProfileFitError;
-use crate::theory::sweep::{ProfileLibrary, contour_xy};
+use crate::theory::sweep::{ProfileEntry, ProfileLibrary, contour_xy};
 
 /// The profile library, sorted by Γ, with the interpolation of the module doc.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProfileModel {
     library: ProfileLibrary,
     ln_gamma: Vec<f64>,
+    /// ln(Γ_i − Γc).
+    ln_excess: Vec<f64>,
+    critical_gamma: f64,
     ln_t90: Vec<f64>,
-    /// The same library with every other Γ and every other snapshot (first and last kept), for
-    /// the interpolation-error estimate; `None` below 3 entries.
-    coarse: Option<Box<ProfileModel>>,
+    /// Half-resolution models for the interpolation-error estimate; empty below 3 entries.
+    coarse: Vec<ProfileModel>,
 }
 
 impl ProfileModel {
     /// Checks the library (≥ 2 entries, distinct Γ, ≥ 2 snapshots each, finite) and sorts it.
     pub fn new(library: &ProfileLibrary) -> Result<Self, ProfileFitError> {
+        Self::build(library, true)
+    }
+
+    fn build(library: &ProfileLibrary, with_coarse: bool) -> Result<Self, ProfileFitError> {
         let mut library = library.clone();
         if library.entries.len() < 2 {
             return Err(ProfileFitError::BadLibrary(format!(
@@ -34,9 +44,7 @@ impl ProfileModel {
                 library.entries.len()
             )));
         }
-        library
-            .entries
-            .sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+        library.entries.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
         for e in &library.entries {
             let ok = e.gamma.is_finite()
                 && e.gamma > 0.0
@@ -57,43 +65,63 @@ impl ProfileModel {
         if ln_gamma.windows(2).any(|w| w[1] <= w[0]) {
             return Err(ProfileFitError::BadLibrary("repeated Γ".into()));
         }
+        let critical_gamma = crate::theory::critical_gamma()?;
+        if library.entries[0].gamma <= critical_gamma {
+            return Err(ProfileFitError::BadLibrary(format!(
+                "entry Γ = {} ≤ Γc = {critical_gamma}: it cannot buckle",
+                library.entries[0].gamma
+            )));
+        }
+        let ln_excess = library
+            .entries
+            .iter()
+            .map(|e| (e.gamma - critical_gamma).ln())
+            .collect();
         let ln_t90 = library
             .entries
             .iter()
             .map(|e| e.times[e.times.len() - 1].ln())
             .collect();
-        let coarse = if library.entries.len() >= 3 {
+        // Two half-resolution models: even and odd library entries (both keep the first and
+        // last Γ, so the range is unchanged), each with every other snapshot (first and last
+        // kept).
+        let mut coarse = Vec::new();
+        if with_coarse && library.entries.len() >= 3 {
             let last = library.entries.len() - 1;
-            let every_other = |m: usize| (0..m).filter(move |&k| k % 2 == 0 || k + 1 == m);
-            let mut sub = library.clone();
-            sub.entries = every_other(last + 1)
-                .map(|k| {
-                    let e = &library.entries[k];
-                    let mut c = e.clone();
-                    if e.times.len() >= 3 {
-                        let keep: Vec<usize> = every_other(e.times.len()).collect();
-                        c.times = keep.iter().map(|&j| e.times[j]).collect();
-                        c.profiles = keep.iter().map(|&j| e.profiles[j].clone()).collect();
-                        c.head_angles = keep.iter().map(|&j| e.head_angles[j]).collect();
-                    }
-                    c
-                })
-                .collect();
-            Some(Box::new(ProfileModel::new(&sub)?))
-        } else {
-            None
-        };
+            let thin = |e: &ProfileEntry| {
+                let mut c = e.clone();
+                let m = e.times.len();
+                if m >= 3 {
+                    let keep: Vec<usize> = (0..m).filter(|&j| j % 2 == 0 || j + 1 == m).collect();
+                    c.times = keep.iter().map(|&j| e.times[j]).collect();
+                    c.profiles = keep.iter().map(|&j| e.profiles[j].clone()).collect();
+                    c.head_angles = keep.iter().map(|&j| e.head_angles[j]).collect();
+                }
+                c
+            };
+            for parity in [0, 1] {
+                let mut sub = library.clone();
+                sub.entries = (0..=last)
+                    .filter(|&k| k % 2 == parity || k == 0 || k == last)
+                    .map(|k| thin(&library.entries[k]))
+                    .collect();
+                coarse.push(ProfileModel::build(&sub, false)?);
+            }
+        }
         Ok(ProfileModel {
             library,
             ln_gamma,
+            ln_excess,
+            critical_gamma,
             ln_t90,
             coarse,
         })
     }
 
-    /// The model on every other library Γ and snapshot (`event` module: interpolation error).
-    pub fn coarse(&self) -> Option<&ProfileModel> {
-        self.coarse.as_deref()
+    /// The two models on every other library Γ (even, odd) and every other snapshot
+    /// (`event` module: interpolation error).
+    pub fn coarse(&self) -> &[ProfileModel] {
+        &self.coarse
     }
 
     pub fn library(&self) -> &ProfileLibrary {
@@ -110,37 +138,53 @@ impl ProfileModel {
         (self.ln_gamma[0], self.ln_gamma[self.ln_gamma.len() - 1])
     }
 
-    /// Index i and weight w ∈ [0,1] such that ln Γ = (1−w) ln Γ_i + w ln Γ_{i+1} (clamped).
-    fn locate(&self, ln_gamma: f64) -> (usize, f64) {
+    /// Interval index i (ln Γ clamped to the library) and the clamped ln Γ.
+    fn interval(&self, ln_gamma: f64) -> (usize, f64) {
         let (lo, hi) = self.ln_gamma_range();
-        let x = ln_gamma.clamp(lo, hi);
+        let x = if ln_gamma.is_finite() {
+            ln_gamma.clamp(lo, hi)
+        } else {
+            lo
+        };
         let i = self
             .ln_gamma
             .partition_point(|&g| g <= x)
             .saturating_sub(1)
             .min(self.ln_gamma.len() - 2);
-        let w = (x - self.ln_gamma[i]) / (self.ln_gamma[i + 1] - self.ln_gamma[i]);
-        (i, w.clamp(0.0, 1.0))
+        (i, x)
     }
 
-    /// t₉₀(Γ) in units of t₀ (log–log interpolation).
+    /// Index i and profile weight w ∈ [0,1], linear in ln Γ.
+    fn locate(&self, ln_gamma: f64) -> (usize, f64) {
+        let (i, x) = self.interval(ln_gamma);
+        let (a, b) = (self.ln_gamma[i], self.ln_gamma[i + 1]);
+        (i, ((x - a) / (b - a)).clamp(0.0, 1.0))
+    }
+
+    /// t₉₀(Γ) in units of t₀: ln t₉₀ linear in ln(Γ − Γc).
     pub fn time_to_90(&self, ln_gamma: f64) -> f64 {
-        let (i, w) = self.locate(ln_gamma);
-        ((1.0 - w) * self.ln_t90[i] + w * self.ln_t90[i + 1]).exp()
+        let (i, x) = self.interval(ln_gamma);
+        let y = (x.exp() - self.critical_gamma).ln();
+        let v =
+            ((y - self.ln_excess[i]) / (self.ln_excess[i + 1] - self.ln_excess[i])).clamp(0.0, 1.0);
+        ((1.0 - v) * self.ln_t90[i] + v * self.ln_t90[i + 1]).exp()
     }
 
     /// φ at the n midpoints for (ln Γ, u), u clamped to [0, 1].
     pub fn phi(&self, ln_gamma: f64, u: f64) -> Result<Vec<f64>, ProfileFitError> {
         let (i, w) = self.locate(ln_gamma);
-        let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+        let u = if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let t90 = |k: usize| self.ln_t90[k].exp();
         let a = self.library.profile(i, u * t90(i))?;
         if w == 0.0 {
             return Ok(a.phi);
         }
         let b = self.library.profile(i + 1, u * t90(i + 1))?;
-        Ok(a
-            .phi
+        Ok(a.phi
             .iter()
             .zip(&b.phi)
             .map(|(x, y)| (1.0 - w) * x + w * y)
@@ -165,13 +209,17 @@ impl ProfileModel {
 
     /// The library nodes (ln Γ_i, u_k, contour) used by the per-frame grid search.
     pub(crate) fn nodes(&self) -> impl Iterator<Item = (f64, f64, Vec<[f64; 2]>)> + '_ {
-        self.library.entries.iter().enumerate().flat_map(move |(i, e)| {
-            let t90 = e.times[e.times.len() - 1];
-            e.times
-                .iter()
-                .zip(&e.profiles)
-                .map(move |(t, p)| (self.ln_gamma[i], t / t90, contour_xy(p)))
-        })
+        self.library
+            .entries
+            .iter()
+            .enumerate()
+            .flat_map(move |(i, e)| {
+                let t90 = e.times[e.times.len() - 1];
+                e.times
+                    .iter()
+                    .zip(&e.profiles)
+                    .map(move |(t, p)| (self.ln_gamma[i], t / t90, contour_xy(p)))
+            })
     }
 
     /// Spacing of the library in ln Γ around `ln_gamma` and in u (for initial simplices).
@@ -185,13 +233,41 @@ impl ProfileModel {
     }
 }
 
+/// Library activities for fitting: Γ − Γc geometric, from `lo_ratio`·Γc to `hi_ratio`·Γc
+/// (e.g. 1.05 and 729 for the paper's range up to L/L_c ≈ 9). Dense near Γc, where shapes and
+/// times change fastest with Γ (λ ∝ Γ − Γc), and close to geometric in Γ far above it. A
+/// library geometric in Γ itself has its first step from 1.02Γc to 1.37Γc and there biased a
+/// Γ = 1.1Γc fit by 4% (Γ) and 30% (t₀); see `tests::just_above_critical_length`.
+pub fn fit_gammas(lo_ratio: f64, hi_ratio: f64, count: usize) -> Result<Vec<f64>, ProfileFitError> {
+    if !(lo_ratio > 1.0 && hi_ratio > lo_ratio && hi_ratio.is_finite() && count >= 2) {
+        return Err(ProfileFitError::InvalidInput {
+            what: "fit_gammas",
+            why: format!("need 1 < lo {lo_ratio} < hi {hi_ratio} and count {count} ≥ 2"),
+        });
+    }
+    let gc = crate::theory::critical_gamma()?;
+    Ok(
+        crate::theory::sweep::geometric_gammas((lo_ratio - 1.0) * gc, (hi_ratio - 1.0) * gc, count)
+            .into_iter()
+            .map(|x| gc + x)
+            .collect(),
+    )
+}
+
 /// Samples the polyline `vertices` (segment ends at s = k/n) at sorted s ∈ [0,1], scaled by L.
-pub(crate) fn sample_contour(vertices: &[[f64; 2]], s: &[f64], length: f64, out: &mut Vec<[f64; 2]>) {
+pub(crate) fn sample_contour(
+    vertices: &[[f64; 2]],
+    s: &[f64],
+    length: f64,
+    out: &mut Vec<[f64; 2]>,
+) {
     out.clear();
     let n = vertices.len().saturating_sub(1).max(1);
     for &sj in s {
         let x = sj.clamp(0.0, 1.0) * n as f64;
-        let k = (x.floor() as usize).min(n - 1).min(vertices.len().saturating_sub(2));
+        let k = (x.floor() as usize)
+            .min(n - 1)
+            .min(vertices.len().saturating_sub(2));
         let r = x - k as f64;
         let (a, b) = (vertices[k], vertices[(k + 1).min(vertices.len() - 1)]);
         out.push([
@@ -223,7 +299,8 @@ mod tests {
     }
 
     /// At the library nodes the model reproduces the stored profiles exactly; half-way in ln Γ
-    /// it is the mean of the two entries at equal u; t₉₀ interpolates geometrically.
+    /// in ln Γ it is the mean of the two entries at equal u; at the geometric mean of Γ − Γc,
+    /// t₉₀ is the geometric mean.
     #[test]
     fn reproduces_nodes_and_blends_between() {
         let lib = small_library();
@@ -242,10 +319,17 @@ mod tests {
             let expect = 0.5 * (e0.profiles[7][k] + e1.profiles[7][k]);
             assert!((mid[k] - expect).abs() < 1e-12);
         }
-        let t90 = m.time_to_90(0.5 * (g0 + g1));
+        let gc = crate::theory::critical_gamma().unwrap();
+        let t90 = m.time_to_90((gc + ((60.0 - gc) * (120.0 - gc)).sqrt()).ln());
         assert!((t90 - (e0.times[31] * e1.times[31]).sqrt()).abs() < 1e-12 * t90);
         assert!((m.head_angle(g1, 1.0).unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
-        assert!(ProfileModel::new(&ProfileLibrary { entries: vec![lib.entries[0].clone()], ..lib.clone() }).is_err());
+        assert!(
+            ProfileModel::new(&ProfileLibrary {
+                entries: vec![lib.entries[0].clone()],
+                ..lib.clone()
+            })
+            .is_err()
+        );
     }
 
     /// Sampling the polyline of a straight filament at s gives (L s, 0); at a vertex it

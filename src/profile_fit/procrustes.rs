@@ -120,7 +120,10 @@ mod tests {
             assert!((a.translation_um[0] - 5.0).abs() < 1e-12);
             assert!((a.translation_um[1] + 3.0).abs() < 1e-12);
             assert!(a.residual < 1e-12, "{}", a.residual);
-            assert!(m.solve(!mirrored).residual > 1e-4, "wrong handedness must not fit");
+            assert!(
+                m.solve(!mirrored).residual > 1e-4,
+                "wrong handedness must not fit"
+            );
             // Perturbed points: closed-form residual = direct sum at the returned placement.
             let mut m2 = Moments::default();
             let mut pts = Vec::new();
@@ -142,7 +145,11 @@ mod tests {
                 .sum();
             // The moment formula subtracts sums of size |p|² ≈ 30 to leave a residual ≈ 1e-5, so
             // it agrees with the direct sum to ~1e-10 relative, not to the last bit.
-            assert!((b.residual - direct).abs() < 1e-9 * direct, "{} vs {direct}", b.residual);
+            assert!(
+                (b.residual - direct).abs() < 1e-9 * direct,
+                "{} vs {direct}",
+                b.residual
+            );
             // …and it is a minimum: nudging θ raises the direct sum.
             let nudged = Alignment {
                 rotation_rad: b.rotation_rad + 1e-3,

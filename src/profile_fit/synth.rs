@@ -205,7 +205,9 @@ pub fn synthetic_contours(
         residual: 0.0,
     };
     let n_points = ((length / spacing).round() as usize).max(2) + 1;
-    let s: Vec<f64> = (0..n_points).map(|j| j as f64 / (n_points - 1) as f64).collect();
+    let s: Vec<f64> = (0..n_points)
+        .map(|j| j as f64 / (n_points - 1) as f64)
+        .collect();
     let mut rows = Vec::with_capacity(n_frames * n_points);
     let mut sampled = Vec::new();
     for k in 0..n_frames {
@@ -305,9 +307,13 @@ mod tests {
     fn noise_level_and_refusals() {
         let (t, mut im) = spec();
         let o = SynthOptions::default();
-        let clean = synthetic_contours(&t, &im, &o, &mut ChaCha8Rng::seed_from_u64(3)).unwrap().0;
+        let clean = synthetic_contours(&t, &im, &o, &mut ChaCha8Rng::seed_from_u64(3))
+            .unwrap()
+            .0;
         im.localisation_noise_um = 0.3;
-        let noisy = synthetic_contours(&t, &im, &o, &mut ChaCha8Rng::seed_from_u64(3)).unwrap().0;
+        let noisy = synthetic_contours(&t, &im, &o, &mut ChaCha8Rng::seed_from_u64(3))
+            .unwrap()
+            .0;
         let d: Vec<f64> = clean
             .iter()
             .zip(&noisy)
@@ -315,12 +321,18 @@ mod tests {
             .collect();
         let sd = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
         assert!((sd / 0.3 - 1.0).abs() < 0.1, "{sd}");
-        let below = EventTruthSpec { gamma: 25.0, ..t.clone() };
+        let below = EventTruthSpec {
+            gamma: 25.0,
+            ..t.clone()
+        };
         assert!(matches!(
             synthetic_contours(&below, &im, &o, &mut ChaCha8Rng::seed_from_u64(3)),
             Err(ProfileFitError::NotBuckling { .. })
         ));
-        let bad = EventTruthSpec { length_um: -1.0, ..t };
+        let bad = EventTruthSpec {
+            length_um: -1.0,
+            ..t
+        };
         assert!(synthetic_contours(&bad, &im, &o, &mut ChaCha8Rng::seed_from_u64(3)).is_err());
     }
 }
