@@ -103,6 +103,7 @@ fn main() {
     let app = App {
         registry,
         environment,
+        report: None,
     };
     std::process::exit(buckle::cli::main_with(app, std::env::args_os()));
 }
