@@ -78,6 +78,10 @@ steps:
     needs: [kirchhoff_sweep, bending]
     params: {bootstrap: 20}
 
+  # Accuracy costs time: fit error against synthetic truth vs wall time over library density.
+  - id: profile_fit_accuracy
+    kind: profile_fit_accuracy
+
 # --- panels ---
   # One step per figure panel; the step id is the panel id, so `buckle run fig3b` computes only
   # what panel 3b draws. Kinds are in src/pipeline/panels/ (one per paper figure).
@@ -134,6 +138,23 @@ steps:
     needs: [logistic, velocity_logistic]
     params: {panel: 3g}
 
+  - id: fig4a
+    kind: fig4_panel
+    needs: [profile_fits/oscillatoria_lutea]
+    params: {panel: 4a, species: [oscillatoria_lutea]}
+  - id: fig4b
+    kind: fig4_panel
+    needs: [profile_fits]
+    params: {panel: 4b, species: [oscillatoria_lutea]}
+  - id: fig4c
+    kind: fig4_panel
+    needs: [profile_fits/oscillatoria_lutea, logistic/oscillatoria_lutea, active_force/oscillatoria_lutea, velocity_logistic/oscillatoria_lutea]
+    params: {panel: 4c, species: [oscillatoria_lutea]}
+  - id: fig4d
+    kind: fig4_panel
+    needs: [profile_fits/kamptonema_animale, logistic/kamptonema_animale, active_force/kamptonema_animale, velocity_logistic/kamptonema_animale]
+    params: {panel: 4d, species: [kamptonema_animale]}
+
   - id: figS1a
     kind: figs1_panel
     needs: [calibration]
@@ -155,6 +176,15 @@ steps:
     kind: figs2_panel
     needs: [critical_gamma, kirchhoff_sweep, logistic]
     params: {panel: S2}
+
+  - id: figS3a
+    kind: figs3_panel
+    needs: [profile_fits]
+    params: {panel: S3a}
+  - id: figS3b
+    kind: figs3_panel
+    needs: [profile_fits]
+    params: {panel: S3b}
 
   - id: figS4
     kind: figs4_panel

@@ -441,3 +441,24 @@ fn same_seed_same_draws_other_seed_other_draws() {
     assert_ne!(a.artifacts["mid"], b.artifacts["mid"]);
     assert_eq!(a.artifacts["mid"], c.artifacts["mid"]);
 }
+
+#[test]
+fn a_second_run_waits_for_the_cache_lock() {
+    let p = Project::new(WORKFLOW);
+    let cache = buckle::workflow::Cache::open(p.path().join(".buckle/cache")).expect("cache");
+    let held = cache.lock().expect("first lock");
+    let engine = p.engine();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let worker = std::thread::spawn(move || {
+        let out = engine.run(&[], 1).map(|o| o.errors.len());
+        let _ = tx.send(());
+        out
+    });
+    assert!(
+        rx.recv_timeout(std::time::Duration::from_millis(400))
+            .is_err(),
+        "the second run must wait while the lock is held"
+    );
+    drop(held);
+    assert_eq!(worker.join().expect("join").expect("run"), 0);
+}

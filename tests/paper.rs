@@ -262,3 +262,28 @@ fn estimates_recover_the_synthetic_truth_per_species() {
         );
     }
 }
+
+/// Issue "profile fits", acceptance: over the committed synthetic events, ≥ 90 % hold the true
+/// Γ in their bootstrap interval, and f recovers its truth up to the B_i/B_median the fit
+/// cannot know (median |f_fit/f_true − B_median/B_i| below 5 %).
+#[test]
+fn profile_fits_recover_the_synthetic_events() {
+    let p = project();
+    let o = run(&buckle_bin(), p.path(), &["run", "profile_fits"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(p.path().join("reports/results.json")).expect("results"),
+    )
+    .expect("json");
+    let (mut n, mut within) = (0.0, 0.0);
+    for (sp, s) in r["species"].as_object().expect("species") {
+        let rec = &s["profile_fits"]["recovery"];
+        let k = s["profile_fits"]["n"].as_f64().unwrap_or(0.0);
+        assert!(k >= 10.0, "{sp}: only {k} fitted events");
+        n += k;
+        within += k * rec["gamma_within_interval"].as_f64().unwrap_or(0.0);
+        let f_err = rec["median_abs_force_ratio_error"].as_f64().unwrap_or(1.0);
+        assert!(f_err < 0.05, "{sp}: median force error {f_err}");
+    }
+    assert!(within / n >= 0.9, "Γ coverage {within}/{n}");
+}

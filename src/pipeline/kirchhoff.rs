@@ -20,7 +20,8 @@ pub struct KirchhoffSweep;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepParams {
-    /// Number of Γ values, geometric from `first_over_critical`·Γc to `length_ratio_max`³·Γc.
+    /// Number of Γ values from `first_over_critical`·Γc to `length_ratio_max`³·Γc, with Γ − Γc
+    /// geometric.
     #[serde(default = "default_count")]
     pub count: usize,
     #[serde(default = "default_first")]
@@ -46,7 +47,7 @@ impl StepKind for KirchhoffSweep {
     type Params = SweepParams;
     type Output = ProfileLibrary;
     const NAME: &'static str = "kirchhoff_sweep";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ProfileLibrary>> {
         if p.count < 2 || p.first_over_critical <= 1.0 || p.length_ratio_max <= 1.0 {
@@ -57,11 +58,15 @@ impl StepKind for KirchhoffSweep {
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;
-        let gammas = geometric_gammas(
-            p.first_over_critical * gc,
-            p.length_ratio_max.powi(3) * gc,
+        // Γ − Γc geometric: dense near Γc, where shapes and times change fastest (λ ∝ Γ − Γc);
+        // a library geometric in Γ biased fits of events at 1.1Γc by 4 % in Γ and 30 % in t₀
+        // (profile_fit::model::fit_gammas, and its test just_above_critical_length).
+        let excess = geometric_gammas(
+            (p.first_over_critical - 1.0) * gc,
+            (p.length_ratio_max.powi(3) - 1.0) * gc,
             p.count,
         );
+        let gammas: Vec<f64> = excess.into_iter().map(|x| gc + x).collect();
         let lib = profile_library(&gammas, &p.options).map_err(failed)?;
         let last = lib.entries.last().map(|e| e.gamma).unwrap_or(f64::NAN);
         Ok(StepOutput::new(lib.clone())

@@ -42,7 +42,8 @@ pub fn registry() -> Registry {
         .register::<bead_chain::BeadChainRuns>()
         .register::<bead_chain::BeadChainSweep>()
         .register::<bead_chain::BeadChainAccuracy>()
-        .register::<profile_fits::ProfileFits>();
+        .register::<profile_fits::ProfileFits>()
+        .register::<profile_fits::ProfileFitAccuracy>();
     panels::register(&mut r);
     r
 }

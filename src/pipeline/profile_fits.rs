@@ -12,6 +12,7 @@ use crate::dataset::load::CONTOURS_FILE;
 use crate::dataset::synth::CONTOURS_TRUTH_FILE;
 use crate::dataset::synth::contours::ContourEventTruth;
 use crate::error::{Error, Result};
+use crate::profile_fit::accuracy::{AccuracyCase, AccuracyRow, AccuracySetup, accuracy_table};
 use crate::profile_fit::{
     EventFit, EventInput, FitOptions, ProfileModel, fit_events, group_events,
 };
@@ -225,4 +226,68 @@ fn recovery(
         median_abs_gamma_rel_error: quantile::median("gamma error", &gamma_err).map_err(stats)?,
         median_abs_force_ratio_error: quantile::median("force error", &force_err).map_err(stats)?,
     }))
+}
+
+pub struct ProfileFitAccuracy;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AccuracyParams {
+    #[serde(default)]
+    pub setup: Option<AccuracySetup>,
+    /// (Γ values, snapshots, bootstrap replicates) per row; the default is the workflow's.
+    #[serde(default = "default_cases")]
+    pub cases: Vec<AccuracyCase>,
+}
+
+fn default_cases() -> Vec<AccuracyCase> {
+    [
+        (8, 32, 20),
+        (15, 32, 20),
+        (30, 32, 20),
+        (30, 64, 20),
+        (30, 64, 5),
+        (60, 64, 20),
+    ]
+    .into_iter()
+    .map(
+        |(gamma_count, snapshots, bootstrap_replicates)| AccuracyCase {
+            gamma_count,
+            snapshots,
+            bootstrap_replicates,
+        },
+    )
+    .collect()
+}
+
+/// Fit error against synthetic truth versus wall time over library density and bootstrap
+/// count (wall times are measurements: this artifact differs between runs).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ProfileAccuracy {
+    pub setup: AccuracySetup,
+    pub rows: Vec<AccuracyRow>,
+    /// The row matching the workflow's default (30 Γ × 64 snapshots, 20 refits).
+    pub default_case: AccuracyCase,
+}
+
+impl StepKind for ProfileFitAccuracy {
+    type Params = AccuracyParams;
+    type Output = ProfileAccuracy;
+    const NAME: &'static str = "profile_fit_accuracy";
+    const VERSION: u32 = 1;
+
+    fn run(p: &AccuracyParams, _ctx: &StepContext) -> Result<StepOutput<ProfileAccuracy>> {
+        let setup = p.setup.clone().unwrap_or_default();
+        let rows = accuracy_table(&setup, &p.cases).map_err(|e| Error::failed(e.to_string()))?;
+        let default_case = AccuracyCase {
+            gamma_count: 30,
+            snapshots: 64,
+            bootstrap_replicates: 20,
+        };
+        Ok(StepOutput::new(ProfileAccuracy {
+            setup,
+            rows,
+            default_case,
+        }))
+    }
 }

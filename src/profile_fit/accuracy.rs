@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
 /// The synthetic event set of the study.
+#[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AccuracySetup {
     pub n_events: usize,
@@ -68,12 +69,13 @@ pub struct AccuracyRow {
     pub library_build_s: f64,
     pub fit_s: f64,
     pub n_fitted: usize,
-    pub median_abs_rel_error_gamma: f64,
-    pub median_abs_rel_error_t0: f64,
+    /// `None` when every fit of the case was refused (likewise below).
+    pub median_abs_rel_error_gamma: Option<f64>,
+    pub median_abs_rel_error_t0: Option<f64>,
     /// Fraction of events whose truth Γ lies in the fitted interval.
-    pub coverage_gamma: f64,
+    pub coverage_gamma: Option<f64>,
     /// Median relative width (hi − lo)/Γ of the Γ interval.
-    pub median_rel_width_gamma: f64,
+    pub median_rel_width_gamma: Option<f64>,
 }
 
 /// Simulates the study's events (deterministic in `setup.seed`); each frame interval is set so
@@ -123,17 +125,14 @@ pub fn synthetic_events(
         .collect()
 }
 
-fn median(mut xs: Vec<f64>) -> f64 {
-    if xs.is_empty() {
-        return f64::NAN;
-    }
+fn median(mut xs: Vec<f64>) -> Option<f64> {
     xs.sort_by(f64::total_cmp);
-    xs[xs.len() / 2]
+    xs.get(xs.len() / 2).copied()
 }
 
 /// Runs every case on the same events. Events whose fit is refused are left out of the
-/// statistics (`n_fitted` says how many remained); a case where all are refused has NaN
-/// medians, which the report must show as "no fit" (they are never silently averaged).
+/// statistics (`n_fitted` says how many remained); a case where all are refused has `None`
+/// statistics.
 pub fn accuracy_table(
     setup: &AccuracySetup,
     cases: &[AccuracyCase],
@@ -186,14 +185,12 @@ pub fn accuracy_table(
                     .map(|(f, t)| (f.t0_s / t.t0_s - 1.0).abs())
                     .collect(),
             ),
-            coverage_gamma: if n == 0 {
-                f64::NAN
-            } else {
+            coverage_gamma: (n > 0).then(|| {
                 ok.iter()
                     .filter(|(f, t)| f.gamma_interval.contains(t.gamma))
                     .count() as f64
                     / n as f64
-            },
+            }),
             median_rel_width_gamma: median(
                 ok.iter()
                     .map(|(f, _)| (f.gamma_interval.hi - f.gamma_interval.lo) / f.gamma)
@@ -233,9 +230,10 @@ mod tests {
         for r in &rows {
             eprintln!("{r:?}");
             assert_eq!(r.n_fitted, 3);
-            assert!(r.median_abs_rel_error_gamma.is_finite() && r.fit_s > 0.0);
+            assert!(r.median_abs_rel_error_gamma.is_some_and(f64::is_finite) && r.fit_s > 0.0);
         }
-        assert!(rows[1].median_abs_rel_error_gamma < rows[0].median_abs_rel_error_gamma);
+        let err = |k: usize| rows[k].median_abs_rel_error_gamma.unwrap_or(f64::INFINITY);
+        assert!(err(1) < err(0));
         assert!(
             serde_json::to_string(&rows)
                 .unwrap()

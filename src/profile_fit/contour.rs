@@ -131,7 +131,7 @@ pub(crate) fn prepare_frame(
         acc += (pair[1][0] - pair[0][0]).hypot(pair[1][1] - pair[0][1]);
         s.push(acc);
     }
-    if !(acc > 0.0) {
+    if acc <= 0.0 || !acc.is_finite() {
         return None;
     }
     s.iter_mut().for_each(|x| *x /= acc);

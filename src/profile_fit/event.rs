@@ -192,7 +192,7 @@ fn validate(
         });
     }
     for pair in contours.frames.windows(2) {
-        if !(pair[1].time_s > pair[0].time_s) {
+        if pair[1].time_s.partial_cmp(&pair[0].time_s) != Some(std::cmp::Ordering::Greater) {
             return Err(ProfileFitError::BadContours {
                 event: ev.clone(),
                 why: format!(
@@ -337,6 +337,11 @@ pub fn fit_event(
     }
 
     // Global fit from the per-frame averages.
+    // Report the per-frame placements in measured coordinates (they were fitted centred).
+    for f in &mut frame_fits {
+        f.alignment.translation_um[0] += offset[0];
+        f.alignment.translation_um[1] += offset[1];
+    }
     let starts: Vec<(f64, f64, f64)> = frame_fits
         .iter()
         .map(|f| (f.gamma.ln(), f.time_fraction, f.time_s))

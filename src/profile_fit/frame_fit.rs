@@ -28,13 +28,12 @@ pub struct FrameFit {
     pub n_points: usize,
 }
 
-/// Accumulates the moments of one frame against the model contour at (ln Γ, u).
+/// Accumulates the moments of one frame against the model contour at `at` = (ln Γ, u).
 pub(crate) fn add_frame_moments(
     model: &ProfileModel,
     frame: &PreparedFrame,
     length_um: f64,
-    ln_gamma: f64,
-    u: f64,
+    (ln_gamma, u): (f64, f64),
     weight: f64,
     moments: &mut Moments,
     buf: &mut Vec<[f64; 2]>,
@@ -82,7 +81,7 @@ fn frame_cost(
     let (lo, hi) = model.ln_gamma_range();
     let mut m = Moments::default();
     let mut buf = Vec::new();
-    if add_frame_moments(model, frame, length_um, x[0], x[1], 1.0, &mut m, &mut buf).is_err() {
+    if add_frame_moments(model, frame, length_um, (x[0], x[1]), 1.0, &mut m, &mut buf).is_err() {
         return f64::INFINITY;
     }
     let base = m.solve(mirrored).residual;
@@ -116,7 +115,7 @@ pub(crate) fn refine_frame(
     let (lg, u) = (x[0].clamp(lo, hi), x[1].clamp(0.0, 1.0));
     let mut m = Moments::default();
     let mut buf = Vec::new();
-    add_frame_moments(model, frame, length_um, lg, u, 1.0, &mut m, &mut buf)?;
+    add_frame_moments(model, frame, length_um, (lg, u), 1.0, &mut m, &mut buf)?;
     let alignment = m.solve(mirrored);
     let gamma = lg.exp();
     Ok(FrameFit {

@@ -38,7 +38,15 @@ impl GlobalProblem<'_> {
         for (f, &w) in self.frames.iter().zip(weights) {
             if w > 0.0 {
                 let u = frame_fraction(x, f.time_s);
-                add_frame_moments(self.model, f, self.length_um, x[0], u, w, &mut m, &mut buf)?;
+                add_frame_moments(
+                    self.model,
+                    f,
+                    self.length_um,
+                    (x[0], u),
+                    w,
+                    &mut m,
+                    &mut buf,
+                )?;
             }
         }
         Ok(m.solve(self.mirrored))

@@ -3,12 +3,13 @@
 //!
 //! Time is measured as the fraction u = t / t₉₀(Γ) of the time to a head angle of 90°, so
 //! every library entry spans u ∈ [0, 1] and all entries agree at u = 1 (head angle 90°).
-//! Between two library activities Γ_i < Γ < Γ_{i+1}, φ(s) is blended linearly in Γ at the
-//! same u, and ln t₉₀ linearly in ln(Γ − Γc). Both choices are exact to first order near the
-//! threshold, where the buckling mode is the critical mode plus O(Γ − Γc) and the growth rate
-//! λ ∝ Γ − Γc makes t₉₀ a power of Γ − Γc; far above Γc they coincide with interpolation in
-//! ln Γ. (Blending in ln Γ and t₉₀ in ln Γ was tried first: at Γ = 1.1Γc it biased Γ by 4% and
-//! t₀ by 30%, outside the bootstrap interval.) Within an entry, φ is linear in t
+//! Between two library activities Γ_i < Γ < Γ_{i+1}, φ(s) is blended linearly in ln Γ at the
+//! same u, and ln t₉₀ linearly in ln(Γ − Γc): near the threshold the growth rate λ ∝ Γ − Γc
+//! makes t₉₀ a power of Γ − Γc, far above it this is interpolation in ln Γ. Accuracy near the
+//! threshold needs a library dense in Γ − Γc ([`fit_gammas`]): with one geometric in Γ (first
+//! step 1.02 → 1.37 Γc) a Γ = 1.1Γc event was fitted 4% high in Γ and 30–50% off in t₀,
+//! outside its interval, whichever of these interpolation variables (Γ or ln Γ for φ, ln Γ or
+//! ln(Γ − Γc) for t₉₀) was used. Within an entry, φ is linear in t
 //! between snapshots (`ProfileLibrary::profile`) and the contour x(s) is the piecewise-linear
 //! polyline through the segment ends (`contour_xy`), so it is linear in s as well.
 //! Outside [Γ_min, Γ_max] and u ∈ [0, 1] the model is clamped; the minimisers add a penalty
@@ -315,9 +316,8 @@ mod tests {
         }
         let e1 = &lib.entries[1];
         let mid = m.phi(0.5 * (g0 + g1), u).unwrap();
-        for k in 0..32 {
-            let expect = 0.5 * (e0.profiles[7][k] + e1.profiles[7][k]);
-            assert!((mid[k] - expect).abs() < 1e-12);
+        for ((m, a), b) in mid.iter().zip(&e0.profiles[7]).zip(&e1.profiles[7]) {
+            assert!((m - 0.5 * (a + b)).abs() < 1e-12);
         }
         let gc = crate::theory::critical_gamma().unwrap();
         let t90 = m.time_to_90((gc + ((60.0 - gc) * (120.0 - gc)).sqrt()).ln());

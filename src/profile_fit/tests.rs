@@ -21,7 +21,6 @@ pub(crate) fn test_model() -> ProfileModel {
 
 /// One synthetic event with ~`frames` frames between contact and 85°.
 pub(crate) fn event(
-    model: &ProfileModel,
     name: &str,
     length_um: f64,
     gamma: f64,
@@ -30,7 +29,6 @@ pub(crate) fn event(
     options: &SynthOptions,
     rng: &mut ChaCha8Rng,
 ) -> (EventInput, ContourTruth) {
-    let _ = model;
     let spec = EventTruthSpec {
         event: name.into(),
         length_um,
@@ -73,7 +71,7 @@ fn recovery_on_synthetic_events() {
     for k in 0..20 {
         let g = gc * (1.5f64.ln() + rng.random::<f64>() * 10f64.ln()).exp();
         let l = 100.0 + 200.0 * rng.random::<f64>();
-        let (i, t) = event(&model, &format!("e{k}"), l, g, 12.0, 0.3, &opts, &mut rng);
+        let (i, t) = event(&format!("e{k}"), l, g, 12.0, 0.3, &opts, &mut rng);
         inputs.push(i);
         truths.push(t);
     }
@@ -117,10 +115,6 @@ fn recovery_on_synthetic_events() {
     assert!(median < 0.05, "{median}");
 }
 
-fn relative_width(i: &Interval, x: f64) -> f64 {
-    (i.hi - i.lo) / x
-}
-
 /// Hard case: two frames fix Γ, t₀ and the offset exactly and leave nothing for the bootstrap:
 /// refused with `TooFewFrames`. Three frames spanning the series fit, with a non-degenerate
 /// bootstrap spread, and cover the truth (the clock is set by the span, not the count, so the
@@ -130,7 +124,6 @@ fn two_frames_are_refused_three_are_uncertain() {
     let model = test_model();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (full, truth) = event(
-        &model,
         "e",
         200.0,
         150.0,
@@ -177,7 +170,6 @@ fn outlier_points_are_rejected() {
     let model = test_model();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut input, truth) = event(
-        &model,
         "o",
         180.0,
         120.0,
@@ -228,7 +220,6 @@ fn just_above_critical_length() {
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let o = FitOptions::default();
     let (slow, truth) = event(
-        &model,
         "s",
         200.0,
         1.1 * gc,
@@ -239,7 +230,6 @@ fn just_above_critical_length() {
     );
     let fit = fit_event(&model, &slow.contours, 200.0, B_JM, &o, &mut rng).unwrap();
     let (_, fast) = event(
-        &model,
         "f",
         200.0,
         150.0,
@@ -285,7 +275,7 @@ fn late_start_is_uncertain_or_refused() {
         contact_head_angle_rad: 70f64.to_radians(),
         ..SynthOptions::default()
     };
-    let (input, truth) = event(&model, "l", 200.0, 150.0, 5.0, 0.3, &late, &mut rng);
+    let (input, truth) = event("l", 200.0, 150.0, 5.0, 0.3, &late, &mut rng);
     match fit_event(&model, &input.contours, 200.0, B_JM, &o, &mut rng) {
         Err(e) => eprintln!("late start refused: {e}"),
         Ok(fit) => {
@@ -316,7 +306,6 @@ fn inconsistent_input_is_refused() {
     let model = test_model();
     let mut rng = ChaCha8Rng::seed_from_u64(29);
     let (input, _) = event(
-        &model,
         "b",
         200.0,
         150.0,
@@ -342,7 +331,6 @@ fn parallel_fits_are_deterministic() {
     let inputs: Vec<EventInput> = (0..3)
         .map(|k| {
             event(
-                &model,
                 &format!("d{k}"),
                 150.0 + 30.0 * k as f64,
                 80.0 + 60.0 * k as f64,
@@ -367,4 +355,33 @@ fn parallel_fits_are_deterministic() {
     assert_eq!(many, one);
     let json = serde_json::to_string(many[0].as_ref().unwrap()).unwrap();
     assert!(json.contains("active_force_nN_per_um"));
+}
+
+/// A filament more active than the library's largest Γ (40Γc against 25Γc) is not silently
+/// fitted as an interior value: either refused or flagged `at_library_edge`.
+#[test]
+fn beyond_library_range_is_flagged() {
+    let model = test_model();
+    let gc = critical_gamma().unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(37);
+    let (input, _) = event(
+        "x",
+        250.0,
+        40.0 * gc,
+        10.0,
+        0.3,
+        &SynthOptions::default(),
+        &mut rng,
+    );
+    match fit_event(
+        &model,
+        &input.contours,
+        250.0,
+        B_JM,
+        &FitOptions::default(),
+        &mut rng,
+    ) {
+        Ok(fit) => assert!(fit.at_library_edge, "Γ = {}", fit.gamma),
+        Err(e) => eprintln!("refused: {e}"),
+    }
 }

@@ -1,7 +1,13 @@
 //! The paper's HTML report, assembled from a finished run: panels with provenance, the numbers
 //! table, accuracy-versus-time curves and the run summary.
 
+mod accuracy;
+mod numbers;
+mod provenance;
+mod sections;
+
 use crate::cli::run::RunView;
+use crate::dataset::SyntheticTruth;
 use crate::error::{Error, Result};
 use crate::report::{DataSource, ReportHeader, ReportInput, RunRow, StepState, render_report};
 use crate::workflow::Outcome;
@@ -63,17 +69,48 @@ pub fn render(view: &RunView) -> Result<String> {
             peak_memory_bytes: (s.outcome == Outcome::Ran).then_some(s.peak_bytes),
         })
         .collect();
-    let notes = view
+    let mut notes: Vec<String> = Vec::new();
+    let sections = sections::sections(view, &mut notes);
+    for (fid, title) in sections::FIGURES {
+        if sections.iter().any(|s| s.id == fid) {
+            continue;
+        }
+        let declared = view.engine.spec.steps.iter().any(|s| {
+            s.id.starts_with(fid) && s.id[fid.len()..].chars().all(|c| c.is_ascii_lowercase())
+        });
+        let name = title.split(" — ").next().unwrap_or(title);
+        notes.push(if declared {
+            format!("{name}: not part of this run (run without targets for every panel)")
+        } else {
+            format!("{name}: not drawn — workflow.yaml has no panel step for it")
+        });
+    }
+    let truth: Option<SyntheticTruth> = view
         .outcome
         .artifacts
-        .values()
-        .flat_map(|a| a.notes.iter().cloned())
-        .collect();
+        .get("truth")
+        .and_then(|a| serde_json::from_value::<Option<SyntheticTruth>>(a.record.clone()).ok())
+        .flatten();
+    let numbers = numbers::rows(view, truth.as_ref());
+    if !numbers.is_empty() {
+        notes.push(
+            "Numbers table: ± of the reproduced values and the truth is half the inter-quartile \
+             distance of the population (Lc: the logistic width ΔLc; k: standard error); the \
+             paper's ± as printed there."
+                .into(),
+        );
+    }
+    let accuracy = accuracy::panels(view)?;
+    for (id, a) in &view.outcome.artifacts {
+        for n in &a.notes {
+            notes.push(format!("{id}: {n}"));
+        }
+    }
     let input = ReportInput {
         header,
-        sections: vec![],
-        numbers: vec![],
-        accuracy: vec![],
+        sections,
+        numbers,
+        accuracy,
         run_summary,
         notes,
     };
