@@ -4,42 +4,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use common::{buckle_bin, run, stderr};
+use common::{buckle_bin, copy_dir, paper_project as project, run, stderr};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("mkdir");
-    for e in std::fs::read_dir(from).expect("read_dir").flatten() {
-        let dest = to.join(e.file_name());
-        if e.path().is_dir() {
-            copy_dir(&e.path(), &dest);
-        } else {
-            std::fs::copy(e.path(), &dest).expect("copy");
-        }
-    }
-}
-
-/// A copy of the project (workflow.yaml, data/, reports/reference) in a temp dir.
-fn project() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().expect("tempdir");
-    std::fs::copy(
-        repo().join("workflow.yaml"),
-        dir.path().join("workflow.yaml"),
-    )
-    .expect("workflow");
-    copy_dir(&repo().join("data"), &dir.path().join("data"));
-    if repo().join("reports/reference").exists() {
-        copy_dir(
-            &repo().join("reports/reference"),
-            &dir.path().join("reports/reference"),
-        );
-    }
-    dir
 }
 
 /// The statistics steps: cheap, and random (bootstraps, Monte Carlo), so a determinism check.

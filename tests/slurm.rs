@@ -170,26 +170,6 @@ steps:
     }
 }
 
-fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
-    std::fs::create_dir_all(to).expect("mkdir");
-    for e in std::fs::read_dir(from).expect("read_dir").flatten() {
-        let dest = to.join(e.file_name());
-        if e.path().is_dir() {
-            copy_dir(&e.path(), &dest);
-        } else {
-            std::fs::copy(e.path(), &dest).expect("copy");
-        }
-    }
-}
-
-fn paper_project() -> tempfile::TempDir {
-    let repo = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let dir = tempfile::tempdir().expect("tempdir");
-    std::fs::copy(repo.join("workflow.yaml"), dir.path().join("workflow.yaml")).expect("workflow");
-    copy_dir(&repo.join("data"), &dir.path().join("data"));
-    dir
-}
-
 /// The whole paper workflow through Slurm gives the local run's results.json, byte for byte.
 #[test]
 fn the_whole_paper_workflow_through_slurm_matches_local() {

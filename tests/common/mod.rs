@@ -59,3 +59,31 @@ pub fn stderr(o: &Output) -> String {
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Copy a folder tree.
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("read_dir").flatten() {
+        let dest = to.join(e.file_name());
+        if e.path().is_dir() {
+            copy_dir(&e.path(), &dest);
+        } else {
+            std::fs::copy(e.path(), &dest).expect("copy");
+        }
+    }
+}
+
+/// A copy of the real project (workflow.yaml, data/, reports/reference/) in a temp dir.
+pub fn paper_project() -> tempfile::TempDir {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::copy(repo.join("workflow.yaml"), dir.path().join("workflow.yaml")).expect("workflow");
+    copy_dir(&repo.join("data"), &dir.path().join("data"));
+    if repo.join("reports/reference").exists() {
+        copy_dir(
+            &repo.join("reports/reference"),
+            &dir.path().join("reports/reference"),
+        );
+    }
+    dir
+}

@@ -1,0 +1,204 @@
+//! The HTML report end to end: the real binary on a copy of the project (workflow.yaml and
+//! data/), every implemented panel in reports/index.html, a partial run computing only its
+//! closure, and the report loaded by headless Chromium without console errors.
+//!
+//! Costly steps are cheapened with `--set` (fewer bootstrap replicates, a small accuracy grid)
+//! and the full run targets every panel plus `kirchhoff_accuracy`, leaving out the bead-chain
+//! sweep and the accuracy tables that only feed numbers, so the file stays well under a minute.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Every panel the workflow draws (figures 1–4, S1–S6).
+const PANELS: [&str; 32] = [
+    "fig1a", "fig1b", "fig1c", "fig1d", "fig2a", "fig2b", "fig3a", "fig3b", "fig3c", "fig3d",
+    "fig3e", "fig3f", "fig3g", "fig4a", "fig4b", "fig4c", "fig4d", "figS1a", "figS1b", "figS1c",
+    "figS1d", "figS2", "figS3a", "figS3b", "figS4", "figS5a", "figS5b", "figS5c", "figS5d",
+    "figS6a", "figS6b", "figS6c",
+];
+
+/// Cheaper settings for the test (same code paths, fewer replicates).
+const SETS: [&str; 6] = [
+    "logistic.bootstrap=20",
+    "velocity_logistic.bootstrap=20",
+    "profile_fits.bootstrap=2",
+    "kirchhoff_accuracy.gammas=[100]",
+    "kirchhoff_accuracy.ns=[16, 32, 64]",
+    "kirchhoff_accuracy.rtols=[1.0e-2, 3.0e-3]",
+];
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_buckle"))
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("read_dir") {
+        let e = e.expect("entry");
+        let target = to.join(e.file_name());
+        if e.file_type().expect("file type").is_dir() {
+            copy_dir(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), &target).expect("copy");
+        }
+    }
+}
+
+/// A temporary copy of the project: workflow.yaml and data/.
+fn project() -> tempfile::TempDir {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::copy(root.join("workflow.yaml"), dir.path().join("workflow.yaml")).expect("copy");
+    copy_dir(&root.join("data"), &dir.path().join("data"));
+    dir
+}
+
+/// `buckle <args> --workflow … --cache-dir … --set …` in `dir`.
+fn buckle(dir: &Path, args: &[&str]) -> Output {
+    let mut cmd = Command::new(bin());
+    cmd.current_dir(dir)
+        .args(args)
+        .arg("--workflow")
+        .arg(dir.join("workflow.yaml"))
+        .arg("--cache-dir")
+        .arg(dir.join("cache"));
+    for s in SETS {
+        cmd.arg("--set").arg(s);
+    }
+    cmd.output().expect("run buckle")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn full_report_has_every_panel_and_loads_in_chromium() {
+    let dir = project();
+    let mut args = vec!["run"];
+    args.extend(PANELS);
+    args.push("kirchhoff_accuracy");
+    let o = buckle(dir.path(), &args);
+    assert!(o.status.success(), "buckle run failed: {}", stderr(&o));
+    let html_path = dir.path().join("reports/index.html");
+    let html = std::fs::read_to_string(&html_path).expect("reports/index.html");
+    for id in PANELS {
+        assert!(
+            html.contains(&format!("<figure id=\"{id}\"")),
+            "panel {id} missing from the report"
+        );
+    }
+    for needle in [
+        "synthetic stand-in for doi:10.17617",
+        "Dataset hash",
+        "id=\"numbers\"",
+        "30.57",
+        "id=\"acc-kirchhoff\"",
+        "Parameter hash: <code>blake3:",
+        "buckling.csv</code>",
+        "rendered from simulation",
+    ] {
+        assert!(html.contains(needle), "report lacks {needle:?}");
+    }
+    assert!(!html.contains("<script"), "the report must carry no script");
+    browser_check(dir.path(), &html_path);
+}
+
+/// Chromium, where installed: load the report headless, fail on console messages (the report
+/// has no JavaScript, so there must be none), and require a non-empty screenshot.
+fn browser_check(dir: &Path, html: &Path) {
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+        .or_else(|| {
+            std::env::var_os("PATH").and_then(|paths| {
+                std::env::split_paths(&paths)
+                    .map(|d| d.join("chromium"))
+                    .find(|p| p.exists())
+            })
+        });
+    let Some(chromium) = chromium else {
+        if std::env::var_os("BUCKLE_REQUIRE_CHROMIUM").is_some() {
+            panic!("chromium not found, but BUCKLE_REQUIRE_CHROMIUM is set");
+        }
+        println!("SKIPPED: chromium not found");
+        return;
+    };
+    let shot = dir.join("report.png");
+    let profile = dir.join("chromium-profile");
+    let mut cmd = if Path::new("/usr/bin/timeout").exists() {
+        let mut c = Command::new("/usr/bin/timeout");
+        c.arg("120").arg(&chromium);
+        c
+    } else {
+        Command::new(&chromium)
+    };
+    let o = cmd
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--window-size=1280,4000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .expect("run chromium");
+    let log = stderr(&o);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains("CONSOLE")).collect();
+    assert!(
+        console.is_empty(),
+        "console messages while loading the report:\n{}",
+        console.join("\n")
+    );
+    let size = std::fs::metadata(&shot).map(|m| m.len()).unwrap_or(0);
+    assert!(
+        size > 0,
+        "chromium wrote no screenshot (exit {:?}):\n{log}",
+        o.status
+    );
+}
+
+#[test]
+fn partial_run_computes_only_the_panels_closure() {
+    let dir = project();
+    let o = buckle(dir.path(), &["run", "fig3d"]);
+    assert!(o.status.success(), "buckle run fig3d failed: {}", stderr(&o));
+    let html = std::fs::read_to_string(dir.path().join("reports/index.html")).expect("report");
+    assert!(html.contains("<figure id=\"fig3d\""));
+    for other in PANELS.iter().filter(|p| **p != "fig3d") {
+        assert!(
+            !html.contains(&format!("<figure id=\"{other}\"")),
+            "{other} drawn by a run of fig3d"
+        );
+    }
+    assert!(html.contains("not part of this run"), "missing sections are noted");
+    let o = buckle(dir.path(), &["plan", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).expect("plan --json");
+    let closure = [
+        "logistic/oscillatoria_lutea",
+        "logistic/kamptonema_animale",
+        "fig3d",
+    ];
+    assert!(rows.len() > 20, "the full plan has every step");
+    for r in &rows {
+        let id = r["id"].as_str().expect("id");
+        let state = r["state"].as_str().expect("state");
+        let want = if closure.contains(&id) {
+            "fresh"
+        } else {
+            "missing"
+        };
+        assert_eq!(state, want, "{id} after `buckle run fig3d`");
+    }
+}
