@@ -172,7 +172,11 @@ fn browser_check(dir: &Path, html: &Path) {
 fn partial_run_computes_only_the_panels_closure() {
     let dir = project();
     let o = buckle(dir.path(), &["run", "fig3d"]);
-    assert!(o.status.success(), "buckle run fig3d failed: {}", stderr(&o));
+    assert!(
+        o.status.success(),
+        "buckle run fig3d failed: {}",
+        stderr(&o)
+    );
     let html = std::fs::read_to_string(dir.path().join("reports/index.html")).expect("report");
     assert!(html.contains("<figure id=\"fig3d\""));
     for other in PANELS.iter().filter(|p| **p != "fig3d") {
@@ -181,7 +185,10 @@ fn partial_run_computes_only_the_panels_closure() {
             "{other} drawn by a run of fig3d"
         );
     }
-    assert!(html.contains("not part of this run"), "missing sections are noted");
+    assert!(
+        html.contains("not part of this run"),
+        "missing sections are noted"
+    );
     let o = buckle(dir.path(), &["plan", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).expect("plan --json");

@@ -16,6 +16,7 @@
 
 pub mod charts;
 pub mod check;
+pub mod compose;
 pub mod error;
 pub mod micrograph;
 pub mod schematics;

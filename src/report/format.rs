@@ -29,18 +29,35 @@ pub(crate) fn significant(v: f64, sig: usize) -> String {
     format!("{v:.decimals$}")
 }
 
-/// "30.57 ± 0.12" or "30.57"; `None` if any part is non-finite (the caller refuses those).
+/// "1.400" → "1.4", "161.0" → "161": a table cell shows a number as written in the paper.
+fn trimmed(s: String) -> String {
+    if s.contains('.') && !s.contains('×') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// "30.57 ± 0.12" or "30.57" (trailing zeros dropped: "1.4 ± 0.4"); `None` if any part is
+/// non-finite (the caller refuses those).
 pub(crate) fn value(v: &Value) -> Option<String> {
     if !v.value.is_finite() {
         return None;
     }
     match v.plus_minus {
-        None => Some(significant(v.value, 4)),
-        Some(e) if e.is_finite() => Some(format!(
-            "{} ± {}",
-            significant(v.value, 4),
-            significant(e, 2)
-        )),
+        None => Some(trimmed(significant(v.value, 4))),
+        Some(e) if e.is_finite() => {
+            // the value to the decimals of its uncertainty: "1.0 ± 0.6", "167 ± 31"
+            let err = trimmed(significant(e, 2));
+            let plain = !err.contains('×') && (1e-3..1e5).contains(&v.value.abs());
+            let val = if plain {
+                let d = err.split_once('.').map_or(0, |(_, f)| f.len());
+                format!("{:.d$}", v.value)
+            } else {
+                trimmed(significant(v.value, 4))
+            };
+            Some(format!("{val} ± {err}"))
+        }
         Some(_) => None,
     }
 }
@@ -98,6 +115,21 @@ mod tests {
             value(&Value::with_error(30.5722, 0.123)).as_deref(),
             Some("30.57 ± 0.12")
         );
+        assert_eq!(
+            value(&Value::with_error(1.4, 0.4)).as_deref(),
+            Some("1.4 ± 0.4")
+        );
+        assert_eq!(
+            value(&Value::with_error(1.0, 0.6)).as_deref(),
+            Some("1.0 ± 0.6")
+        );
+        assert_eq!(
+            value(&Value::with_error(166.9, 31.4)).as_deref(),
+            Some("167 ± 31")
+        );
+        assert_eq!(value(&Value::exact(388.0)).as_deref(), Some("388"));
+        assert_eq!(value(&Value::exact(6.87e-3)).as_deref(), Some("0.00687"));
+        assert_eq!(value(&Value::exact(5.6e-5)).as_deref(), Some("5.6×10⁻⁵"));
         assert_eq!(value(&Value::exact(f64::NAN)), None);
         assert_eq!(value(&Value::with_error(1.0, f64::INFINITY)), None);
         assert_eq!(duration(0.0123).as_deref(), Some("12.3 ms"));

@@ -6,7 +6,7 @@
 //! names, notes, step ids) is escaped; only panel SVG, which the figure toolkit generates and
 //! [`crate::figures::check::check_svg`] validates, is inserted verbatim.
 
-mod format;
+pub(crate) mod format;
 mod model;
 mod render;
 

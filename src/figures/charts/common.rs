@@ -84,10 +84,18 @@ pub(crate) fn padded((lo, hi): (f64, f64), frac: f64) -> Range<f64> {
 
 /// A logarithmic axis range around positive `(lo, hi)`, padded by a factor.
 pub(crate) fn padded_log((lo, hi): (f64, f64)) -> Range<f64> {
-    if hi > lo {
-        (lo / 1.5)..(hi * 1.5)
+    let (a, b) = if hi > lo {
+        (lo / 1.5, hi * 1.5)
     } else {
-        (lo / 3.0)..(hi * 3.0)
+        (lo / 3.0, hi * 3.0)
+    };
+    // A log axis shows tick labels only at powers of ten: reach down to one when the range
+    // holds none (a narrow range such as 1.7–2.0 × 10⁻⁴ s would otherwise be unlabelled).
+    let below = 10f64.powf(a.log10().floor());
+    if below * 10.0 > b {
+        (below / 2.0)..(below * 20.0)
+    } else {
+        a..b
     }
 }
 
@@ -158,8 +166,17 @@ where
 {
     // Tick values are computed in floating point, so a tick meant to be 0 can arrive as 1e-16;
     // anything that small relative to the axis span is printed as 0.
+    // Only an axis that reaches zero can have a zero tick: a log axis (all positive) keeps its
+    // tiny ticks (10⁻¹⁴ is not 0 on an error axis).
     let (xr, yr) = (chart.x_range(), chart.y_range());
-    let (xw, yw) = ((xr.end - xr.start).abs(), (yr.end - yr.start).abs());
+    let snap_w = |r: &Range<f64>| {
+        if r.start.min(r.end) <= 0.0 {
+            (r.end - r.start).abs()
+        } else {
+            0.0
+        }
+    };
+    let (xw, yw) = (snap_w(&xr), snap_w(&yr));
     let xfmt = move |v: &f64| {
         if *v < hide_x_below {
             String::new()

@@ -20,7 +20,7 @@ impl StepKind for Fig1Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig1_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

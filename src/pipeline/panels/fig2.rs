@@ -18,7 +18,7 @@ impl StepKind for Fig2Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig2_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

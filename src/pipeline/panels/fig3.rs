@@ -23,7 +23,7 @@ impl StepKind for Fig3Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig3_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         match p.panel.as_str() {

@@ -2,7 +2,7 @@
 //! event with the best fit, 4b f/v against η (log–log), 4c/4d f and η vs L with the zones of
 //! the critical length distribution.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
 use crate::dataset::load::CONTOURS_FILE;
 use crate::error::{Error, Result};
 use crate::figures::charts::{
@@ -25,7 +25,7 @@ impl StepKind for Fig4Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig4_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         match p.panel.as_str() {
@@ -73,8 +73,9 @@ fn fits_of(ctx: &StepContext, id: &str) -> Result<Vec<FittedEvent>> {
 fn fig4a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
     let fits = fits_of(ctx, &sp.id)?;
-    let ev = characteristic(&fits)
-        .ok_or_else(|| Error::input(format!("figure 4a: {} has no profile fits", sp.id)))?;
+    let Some(ev) = characteristic(&fits) else {
+        return skipped(p, "fig4", format!("{} has no profile fits", sp.short));
+    };
     ctx.data_path(&format!("{}/{CONTOURS_FILE}", sp.id))?;
     let rows = crate::pipeline::dataset(ctx)?
         .species(&sp.id)
@@ -163,7 +164,7 @@ fn fig4b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
         });
     }
     if series.is_empty() {
-        return Err(Error::input("figure 4b: no species has profile fits"));
+        return skipped(p, "fig4", "no species has profile fits");
     }
     let spec = LogLogScatter {
         size: Size::PANEL,
@@ -186,10 +187,7 @@ fn zones(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
     let sp = species(ctx, p.one_species()?)?;
     let fits = fits_of(ctx, &sp.id)?;
     if fits.is_empty() {
-        return Err(Error::input(format!(
-            "figure {}: {} has no profile fits",
-            p.panel, sp.id
-        )));
+        return skipped(p, "fig4", format!("{} has no profile fits", sp.short));
     }
     let lc = ctx
         .input::<BucklingLogistic>(&format!("logistic/{}", sp.id))?

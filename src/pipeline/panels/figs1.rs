@@ -18,7 +18,7 @@ impl StepKind for FigS1Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "figs1_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {
@@ -99,7 +99,11 @@ fn curves(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>>
             ),
         ),
     };
-    // one colour and one legend entry per class (speed, direction, filament)
+    // one colour and one legend entry per class (speed, direction, filament); speeds ascending
+    let mut list: Vec<&ForceCurve> = list.iter().collect();
+    if p.panel == "S1b" {
+        list.sort_by(|a, b| a.speed_um_s.total_cmp(&b.speed_um_s));
+    }
     let mut classes: Vec<String> = Vec::new();
     let series = list
         .iter()

@@ -20,7 +20,7 @@ impl StepKind for FigS2Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "figs2_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         if p.panel != "S2" {

@@ -1,8 +1,8 @@
 //! Figure S3: active force f and friction η from the profile fits vs the velocity before
 //! contact.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
-use crate::error::{Error, Result};
+use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
+use crate::error::Result;
 use crate::figures::charts::{Axis, FitSeries, ScatterFit, Series, scatter_with_fit};
 use crate::figures::style::Size;
 use crate::pipeline::profile_fits::ProfileFits;
@@ -14,7 +14,7 @@ impl StepKind for FigS3Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "figs3_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         let (y, what): (Axis, &str) = match p.panel.as_str() {
@@ -54,7 +54,7 @@ impl StepKind for FigS3Panel {
             });
         }
         if series.is_empty() {
-            return Err(Error::input("figure S3: no species has profile fits"));
+            return skipped(p, "figS3", "no species has profile fits");
         }
         let spec = ScatterFit {
             size: Size::PANEL,

@@ -1,6 +1,6 @@
 //! Figure S4: length distributions per species with the logistic buckling probability p(L).
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
 use crate::dataset::load::LENGTHS_FILE;
 use crate::error::{Error, Result};
 use crate::figures::charts::{Axis, Histogram, HistogramWithCurve, Series, histogram_with_curve};
@@ -16,7 +16,7 @@ impl StepKind for FigS4Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "figs4_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         p.species
@@ -68,9 +68,7 @@ impl StepKind for FigS4Panel {
             }
         }
         if histograms.is_empty() {
-            return Err(Error::input(
-                "figure S4: no species has lengths.csv; remove figS4 from the workflow",
-            ));
+            return skipped(p, "figS4", format!("no species has {LENGTHS_FILE}"));
         }
         let spec = HistogramWithCurve {
             size: Size::WIDE,

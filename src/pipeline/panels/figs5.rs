@@ -19,7 +19,7 @@ impl StepKind for FigS5Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "figs5_panel";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 6;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         // Γ/Γc of the panels: just above threshold, and L/Lc = 1.5, 3, 6

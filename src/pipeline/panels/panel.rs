@@ -9,7 +9,9 @@ use crate::figures::FigureError;
 use crate::figures::style;
 use crate::workflow::{StepContext, StepOutput};
 
-/// A panel step's output: the standalone SVG and the caption the report shows under it.
+/// A panel step's output: the standalone SVG and the caption the report shows under it. An
+/// empty `svg` means the panel was skipped for lack of data (the caption says why): the report
+/// leaves it out and lists it among the notes.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PanelOutput {
     /// `fig3b`: the HTML element id and the step id.
@@ -133,4 +135,16 @@ pub fn unknown(p: &PanelParams, kind: &str) -> Error {
 pub fn synthetic(ctx: &StepContext) -> Result<bool> {
     Ok(super::super::dataset(ctx)?.manifest.source.kind
         == crate::dataset::manifest::SourceKind::Synthetic)
+}
+
+/// A panel left out for lack of data (a species without contours.csv, say): no SVG, the
+/// reason in the caption and in the step's notes.
+pub fn skipped(
+    p: &PanelParams,
+    figure: &str,
+    reason: impl Into<String>,
+) -> Result<StepOutput<PanelOutput>> {
+    let reason = reason.into();
+    Ok(output(p, figure, reason.clone(), String::new())?
+        .note(format!("panel fig{} skipped: {reason}", p.panel)))
 }

@@ -123,7 +123,14 @@ pub fn collision_frames(
     before_s: f64,
 ) -> Result<Vec<Micrograph>> {
     let ratio = l / lc;
-    let trap = || v_trap(0.55 * l);
+    // the trap has a fixed size (the schematic's 120 µm arms), whatever the filament's length
+    let trap = || {
+        v_trap(
+            crate::figures::schematics::VTrapGeometry::PAPER
+                .arm_length_um
+                .min(0.55 * l),
+        )
+    };
     let mut out = vec![frame(
         size,
         l,

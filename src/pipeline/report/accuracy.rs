@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::figures::charts::{AccuracyCurve, Axis, ErrorVsTime, error_vs_time};
 use crate::figures::style::{self, Size};
 use crate::pipeline::kirchhoff::TheoryAccuracy;
+use crate::pipeline::profile_fits::ProfileAccuracy;
 use crate::report::Panel;
 use crate::simulate::accuracy::{AccuracyTable, Knob};
 
@@ -166,6 +167,61 @@ pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
              0 are drawn at 10⁻¹⁶."
                 .into(),
             "Relative error",
+            curves,
+        )?);
+    }
+    if let Some(a) = view.outcome.artifacts.get("profile_fit_accuracy") {
+        let t: ProfileAccuracy = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("profile_fit_accuracy record: {e}")))?;
+        let pts = |err: fn(&crate::profile_fit::accuracy::AccuracyRow) -> Option<f64>| {
+            t.rows
+                .iter()
+                .filter_map(|r| {
+                    err(r).map(|e| (r.library_build_s + r.fit_s, e, r.case == t.default_case))
+                })
+                .collect()
+        };
+        let curves: Vec<AccuracyCurve> = [
+            curve(
+                "median |ΔΓ/Γ|".into(),
+                0,
+                pts(|r| r.median_abs_rel_error_gamma),
+            ),
+            curve(
+                "median |Δt₀/t₀|".into(),
+                1,
+                pts(|r| r.median_abs_rel_error_t0),
+            ),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let cases: Vec<String> = t
+            .rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{}×{}/{}",
+                    r.case.gamma_count, r.case.snapshots, r.case.bootstrap_replicates
+                )
+            })
+            .collect();
+        out.extend(panel(
+            view,
+            "acc-profile-fit",
+            "profile_fit_accuracy",
+            "Profile fits",
+            format!(
+                "Median relative error of the fitted Γ and t₀ against the truth of {} simulated \
+                 events vs wall time (library build + fits), over library density and bootstrap \
+                 count (Γ values × snapshots / refits: {}); ringed: the workflow's {}×{}/{}.",
+                t.setup.n_events,
+                cases.join(", "),
+                t.default_case.gamma_count,
+                t.default_case.snapshots,
+                t.default_case.bootstrap_replicates
+            ),
+            "Median relative error",
             curves,
         )?);
     }

@@ -49,7 +49,10 @@ pub fn render(view: &RunView) -> Result<String> {
                 .into(),
         source,
         run_date: run_date(view.outcome.record.started_unix_s),
-        code_version: format!("buckle {}", env!("CARGO_PKG_VERSION")),
+        code_version: match git_commit(view.data_dir) {
+            Some(c) => format!("buckle {} (git {c})", env!("CARGO_PKG_VERSION")),
+            None => format!("buckle {}", env!("CARGO_PKG_VERSION")),
+        },
         dataset_hash: format!("blake3:{}", blake3::hash(joined.as_bytes()).to_hex()),
     };
     let run_summary = view
@@ -115,6 +118,27 @@ pub fn render(view: &RunView) -> Result<String> {
         notes,
     };
     render_report(&input).map_err(|e| Error::failed(format!("report: {e}")))
+}
+
+/// The commit checked out in the project (the folder holding `data/`), read from `.git` without
+/// running git: HEAD, then the ref it names, loose or packed. `None` outside a repository.
+fn git_commit(data_dir: &std::path::Path) -> Option<String> {
+    let root = data_dir.parent()?;
+    let git = root.join(".git");
+    let head = std::fs::read_to_string(git.join("HEAD")).ok()?;
+    let head = head.trim();
+    let hash = match head.strip_prefix("ref: ") {
+        None => head.to_string(),
+        Some(r) => match std::fs::read_to_string(git.join(r)) {
+            Ok(h) => h.trim().to_string(),
+            Err(_) => std::fs::read_to_string(git.join("packed-refs"))
+                .ok()?
+                .lines()
+                .find_map(|l| l.strip_suffix(r).map(|h| h.trim().to_string()))?,
+        },
+    };
+    (hash.len() >= 12 && hash.chars().all(|c| c.is_ascii_hexdigit()))
+        .then(|| hash[..12].to_string())
 }
 
 /// `YYYY-MM-DD` (UTC) of a Unix time, by the civil-from-days algorithm (H. Hinnant), to keep

@@ -51,6 +51,8 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
             continue;
         }
         match serde_json::from_value::<PanelOutput>(a.record.clone()) {
+            // an empty SVG is a panel skipped for lack of data: its note says why
+            Ok(p) if p.svg.is_empty() => {}
             Ok(p) => {
                 let order = view
                     .engine
