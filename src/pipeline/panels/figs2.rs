@@ -52,7 +52,9 @@ impl StepKind for FigS2Panel {
                     &[40.0],
                     10.0,
                 )?;
-                let mut last = f.into_iter().next_back().expect("one frame");
+                let mut last = f.into_iter().next_back().ok_or_else(|| {
+                    crate::error::Error::failed("figS2: the collision rendered no frame")
+                })?;
                 last.time_label = Some(format!("{r}·Lc"));
                 frames.push(last);
             }
