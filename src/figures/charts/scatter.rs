@@ -133,24 +133,13 @@ pub fn log_log_scatter(spec: &LogLogScatter) -> Result<String, FigureError> {
             .build_cartesian_2d(padded_log(xs).log_scale(), padded_log(ys).log_scale())
             .map_err(draw_err)?;
         draw_mesh(&mut chart, &spec.x, &spec.y)?;
-        for (s, pts) in spec.series.iter().zip(&data) {
-            let c = s.colour;
-            let anno = chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.mix(0.85).filled())))
-                .map_err(draw_err)?;
-            if !s.label.is_empty() {
-                anno.label(s.label.clone()).legend(dot(c));
-            }
-        }
-        if let Some(h) = highlight {
-            chart
-                .draw_series(std::iter::once(Circle::new(h, 6, style::FIT_RED.filled())))
-                .map_err(draw_err)?;
-        }
-        if spec.series.iter().any(|s| !s.label.is_empty()) {
-            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
-        }
-        Ok(())
+        draw_dots(
+            &mut chart,
+            &spec.series,
+            &data,
+            highlight,
+            SeriesLabelPosition::UpperLeft,
+        )
     })
 }
 
@@ -244,24 +233,13 @@ pub fn zones_scatter(spec: &ZonesScatter) -> Result<String, FigureError> {
                 ))
                 .map_err(draw_err)?;
         }
-        for (s, pts) in spec.series.iter().zip(&data) {
-            let c = s.colour;
-            let anno = chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.mix(0.85).filled())))
-                .map_err(draw_err)?;
-            if !s.label.is_empty() {
-                anno.label(s.label.clone()).legend(dot(c));
-            }
-        }
-        if let Some(h) = highlight {
-            chart
-                .draw_series(std::iter::once(Circle::new(h, 6, style::FIT_RED.filled())))
-                .map_err(draw_err)?;
-        }
-        if spec.series.iter().any(|s| !s.label.is_empty()) {
-            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-        }
-        Ok(())
+        draw_dots(
+            &mut chart,
+            &spec.series,
+            &data,
+            highlight,
+            SeriesLabelPosition::UpperRight,
+        )
     })
 }
 
@@ -434,4 +412,37 @@ mod tests {
         spec.reference_y = Some(f64::NAN);
         assert!(zones_scatter(&spec).is_err());
     }
+}
+
+/// The point series of a scatter (legend entries for labelled ones) and the highlighted point
+/// (the event of figure 4a, in red); shared by the linear and the log–log panels.
+fn draw_dots<'a, 'b: 'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
+    series: &[Series],
+    data: &[Vec<(f64, f64)>],
+    highlight: Option<(f64, f64)>,
+    legend: SeriesLabelPosition,
+) -> Result<(), FigureError>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (s, pts) in series.iter().zip(data) {
+        let c = s.colour;
+        let anno = chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.mix(0.85).filled())))
+            .map_err(draw_err)?;
+        if !s.label.is_empty() {
+            anno.label(s.label.clone()).legend(dot(c));
+        }
+    }
+    if let Some(h) = highlight {
+        chart
+            .draw_series(std::iter::once(Circle::new(h, 6, style::FIT_RED.filled())))
+            .map_err(draw_err)?;
+    }
+    if series.iter().any(|s| !s.label.is_empty()) {
+        draw_legend(chart, legend)?;
+    }
+    Ok(())
 }
