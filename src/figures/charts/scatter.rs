@@ -243,6 +243,39 @@ pub fn zones_scatter(spec: &ZonesScatter) -> Result<String, FigureError> {
     })
 }
 
+/// The point series of a scatter (legend entries for labelled ones) and the highlighted point
+/// (the event of figure 4a, in red); shared by the linear and the log–log panels.
+fn draw_dots<'a, 'b: 'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
+    series: &[Series],
+    data: &[Vec<(f64, f64)>],
+    highlight: Option<(f64, f64)>,
+    legend: SeriesLabelPosition,
+) -> Result<(), FigureError>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (s, pts) in series.iter().zip(data) {
+        let c = s.colour;
+        let anno = chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.mix(0.85).filled())))
+            .map_err(draw_err)?;
+        if !s.label.is_empty() {
+            anno.label(s.label.clone()).legend(dot(c));
+        }
+    }
+    if let Some(h) = highlight {
+        chart
+            .draw_series(std::iter::once(Circle::new(h, 6, style::FIT_RED.filled())))
+            .map_err(draw_err)?;
+    }
+    if series.iter().any(|s| !s.label.is_empty()) {
+        draw_legend(chart, legend)?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::common::test_util::assert_panel;
@@ -412,37 +445,4 @@ mod tests {
         spec.reference_y = Some(f64::NAN);
         assert!(zones_scatter(&spec).is_err());
     }
-}
-
-/// The point series of a scatter (legend entries for labelled ones) and the highlighted point
-/// (the event of figure 4a, in red); shared by the linear and the log–log panels.
-fn draw_dots<'a, 'b: 'a, X, Y>(
-    chart: &mut ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>,
-    series: &[Series],
-    data: &[Vec<(f64, f64)>],
-    highlight: Option<(f64, f64)>,
-    legend: SeriesLabelPosition,
-) -> Result<(), FigureError>
-where
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    for (s, pts) in series.iter().zip(data) {
-        let c = s.colour;
-        let anno = chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.mix(0.85).filled())))
-            .map_err(draw_err)?;
-        if !s.label.is_empty() {
-            anno.label(s.label.clone()).legend(dot(c));
-        }
-    }
-    if let Some(h) = highlight {
-        chart
-            .draw_series(std::iter::once(Circle::new(h, 6, style::FIT_RED.filled())))
-            .map_err(draw_err)?;
-    }
-    if series.iter().any(|s| !s.label.is_empty()) {
-        draw_legend(chart, legend)?;
-    }
-    Ok(())
 }
