@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use rand::SeedableRng;
+use serde::Deserialize;
 use rand_chacha::ChaCha8Rng;
 
 use super::artifact::Artifact;
@@ -145,6 +146,7 @@ fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
             K::NAME
         )));
     }
-    serde_json::from_value(a.record.clone())
+    // Decode from a borrow: the profile library's record is megabytes, not worth a copy.
+    K::Output::deserialize(&a.record)
         .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
 }

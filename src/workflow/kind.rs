@@ -31,7 +31,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
@@ -112,7 +112,7 @@ pub trait DynKind: Send + Sync {
 struct Registered<K>(std::marker::PhantomData<K>);
 
 fn typed<K: StepKind>(params: &Value) -> std::result::Result<K::Params, String> {
-    serde_json::from_value(params.clone()).map_err(|e| e.to_string())
+    K::Params::deserialize(params).map_err(|e| e.to_string())
 }
 
 impl<K: StepKind> DynKind for Registered<K> {
