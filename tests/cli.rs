@@ -143,6 +143,11 @@ fn usage_and_input_errors_exit_2_with_one_line() {
             &["plan", "--set", "novalue"],
             "expected STEP.PARAM=VALUE",
         ),
+        (
+            WF,
+            &["plan", "--set", "other.value=.nan"],
+            "non-finite number",
+        ),
         (WF, &["plan", "--force", "ghost"], "unknown target 'ghost'"),
         (WF, &["run", "--jobs"], ""),
         (WF, &["frobnicate"], ""),

@@ -149,19 +149,19 @@ const CASES: &[(&str, &str, &str)] = &[
     ),
     (
         "seed: 1\nsteps:\n  - {id: a, kind: fit, params: {tolerance: .nan}}\n",
-        "workflow.yaml",
-        "",
+        "workflow.yaml:3:",
+        "non-finite number",
+    ),
+    (
+        "seed: 1\nsteps:\n  - id: a\n    kind: fit\n    params:\n      tolerance: -.inf\n",
+        "workflow.yaml:",
+        "non-finite number",
     ),
 ];
 
 #[test]
 fn malformed_workflows_are_refused_with_location() {
     for (yaml, at, what) in CASES {
-        if yaml.contains(".nan") {
-            // NaN is a valid YAML float; the kind accepts it as a value. Not an error, no panic.
-            let _ = Spec::parse("workflow.yaml", yaml, &registry());
-            continue;
-        }
         let msg = error_of(yaml);
         assert!(
             msg.starts_with(at) || msg.contains(at),

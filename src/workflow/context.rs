@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use rand::SeedableRng;
-use serde::Deserialize;
 use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
 
 use super::artifact::Artifact;
 use super::kind::StepKind;

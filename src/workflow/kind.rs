@@ -31,8 +31,8 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
 use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::artifact::{Artifact, Table};
@@ -111,6 +111,20 @@ pub trait DynKind: Send + Sync {
 
 struct Registered<K>(std::marker::PhantomData<K>);
 
+/// Canonical params are JSON, which has no NaN or infinity: serde_json would quietly write
+/// `.nan` as `null`, read back as "absent". Such values are refused instead.
+pub(crate) fn reject_non_finite(v: &serde_yaml::Value) -> std::result::Result<(), String> {
+    match v {
+        serde_yaml::Value::Number(n) if n.as_f64().is_some_and(|x| !x.is_finite()) => {
+            Err(format!("non-finite number {n} is not a valid parameter"))
+        }
+        serde_yaml::Value::Sequence(s) => s.iter().try_for_each(reject_non_finite),
+        serde_yaml::Value::Mapping(m) => m.values().try_for_each(reject_non_finite),
+        serde_yaml::Value::Tagged(t) => reject_non_finite(&t.value),
+        _ => Ok(()),
+    }
+}
+
 fn typed<K: StepKind>(params: &Value) -> std::result::Result<K::Params, String> {
     K::Params::deserialize(params).map_err(|e| e.to_string())
 }
@@ -127,6 +141,8 @@ impl<K: StepKind> DynKind for Registered<K> {
         d: &mut dyn erased_serde::Deserializer<'_>,
     ) -> std::result::Result<Value, erased_serde::Error> {
         let p: K::Params = erased_serde::deserialize(d)?;
+        let yaml = serde_yaml::to_value(&p).map_err(serde::de::Error::custom)?;
+        reject_non_finite(&yaml).map_err(serde::de::Error::custom)?;
         serde_json::to_value(&p).map_err(serde::de::Error::custom)
     }
     fn check_params(&self, params: &Value) -> std::result::Result<Value, String> {

@@ -86,8 +86,12 @@ impl Engine {
         let bad = || Error::input(format!("--set '{assignment}': expected STEP.PARAM=VALUE"));
         let (lhs, value) = assignment.split_once('=').ok_or_else(bad)?;
         let (step_id, path) = lhs.split_once('.').ok_or_else(bad)?;
-        let value: serde_json::Value = serde_yaml::from_str(value)
+        let value: serde_yaml::Value = serde_yaml::from_str(value)
             .map_err(|e| Error::input(format!("--set '{assignment}': value is not YAML: {e}")))?;
+        kind::reject_non_finite(&value)
+            .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
+        let value = serde_json::to_value(&value)
+            .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
         let step = self
             .spec
             .steps
