@@ -108,7 +108,17 @@ pub fn normal_cdf(z: f64) -> f64 {
     normal_sf(-z)
 }
 
-/// Continued fraction of the incomplete beta function (Numerical Recipes `betacf`).
+/// One modified-Lentz update with partial numerator `aa`; returns the factor for `h`.
+/// FPMIN keeps the recurrences off an exact zero (Numerical Recipes §5.2).
+fn lentz_step(aa: f64, c: &mut f64, d: &mut f64) -> f64 {
+    let guard = |x: f64| if x.abs() < FPMIN { FPMIN } else { x };
+    *d = 1.0 / guard(1.0 + aa * *d);
+    *c = guard(1.0 + aa / *c);
+    *d * *c
+}
+
+/// Continued fraction of the incomplete beta function (Numerical Recipes `betacf`): even and
+/// odd partial numerators alternate, each applied by a Lentz step.
 fn beta_continued_fraction(a: f64, b: f64, x: f64) -> f64 {
     let qab = a + b;
     let qap = a + 1.0;
@@ -123,28 +133,12 @@ fn beta_continued_fraction(a: f64, b: f64, x: f64) -> f64 {
     for m in 1..MAX_ITER {
         let m = m as f64;
         let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < FPMIN {
-            d = FPMIN;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < FPMIN {
-            c = FPMIN;
-        }
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < FPMIN {
-            d = FPMIN;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < FPMIN {
-            c = FPMIN;
-        }
-        d = 1.0 / d;
-        let del = d * c;
+        h *= lentz_step(m * (b - m) * x / ((qam + m2) * (a + m2)), &mut c, &mut d);
+        let del = lentz_step(
+            -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)),
+            &mut c,
+            &mut d,
+        );
         h *= del;
         if (del - 1.0).abs() < EPS {
             break;

@@ -64,6 +64,8 @@ impl Mobility {
     }
 
     /// Euler–Maruyama step `x += M F dt + √(2 kT dt M) ξ`, ξ the given standard normals.
+    /// Kept apart from [`Mobility::drift`] on purpose: a scene without `thermal_noise` must
+    /// not pay for the square roots and normals per bead (see the crate's scene contract).
     pub fn drift_with_noise(
         &mut self,
         positions: &mut [Vec2],
