@@ -38,7 +38,7 @@ fn synthesize(bencher: divan::Bencher) {
         .unwrap_or_default();
     let spec = data_dir().join("synthetic.yaml");
     bencher.bench(|| {
-        buckle::dataset::synthesize(&spec, &out, 30.5722)
+        buckle::synth::synthesize(&spec, &out, 30.5722)
             .map(|t| t.species.len())
             .unwrap_or(0)
     });

@@ -5,7 +5,7 @@ use std::any::Any;
 use std::path::Path;
 use std::sync::Arc;
 
-use buckle::cli::App;
+use buckle::workflow::App;
 use buckle::workflow::{Registry, StepContext, StepKind, StepOutput};
 use serde::{Deserialize, Serialize};
 
@@ -99,11 +99,16 @@ fn environment(_data: &Path) -> buckle::Result<Arc<dyn Any + Send + Sync>> {
     Ok(Arc::new(()))
 }
 
+/// As in the `buckle` binary: per-step peak memory in the run record.
+#[global_allocator]
+static ALLOCATOR: buckle::workflow::memory::TrackingAllocator =
+    buckle::workflow::memory::TrackingAllocator;
+
 fn main() {
     let app = App {
         registry,
         environment,
         report: None,
     };
-    std::process::exit(buckle::cli::main_with(app, std::env::args_os()));
+    std::process::exit(buckle::cli::main(app, std::env::args_os()));
 }

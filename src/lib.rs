@@ -2,9 +2,11 @@
 //! reproduce: Kurjahn et al., "Quantifying gliding forces of filamentous cyanobacteria by
 //! self-buckling".
 //!
-//! Rooms by concern: [`workflow`] (spec, graph, cache, scheduler), `dataset`, `theory`,
-//! `stats`, `analysis`, `simulate`, `figures`, `report`, and [`cli`], which wires them to the
-//! `buckle` command.
+//! Layers point one way: [`cli`] → the paper ([`paper`] assembles [`steps`], [`panels`] and
+//! [`report`]) → the science ([`theory`], [`stats`], [`analysis`], [`profile_fit`],
+//! [`simulate`], [`synth`]) and the presentation primitives ([`figures`]) → the data
+//! ([`dataset`]) → the engine ([`workflow`], which knows nothing above it). `tests/layers.rs`
+//! checks these rules against the code's own `use` graph.
 
 // Units are part of names where values cross a boundary (`bending_modulus_Jm`, `force_nN`).
 #![allow(non_snake_case)]
@@ -14,16 +16,15 @@ pub mod cli;
 pub mod dataset;
 pub mod error;
 pub mod figures;
-pub mod pipeline;
+pub mod panels;
+pub mod paper;
 pub mod profile_fit;
 pub mod report;
 pub mod simulate;
 pub mod stats;
+pub mod steps;
+pub mod synth;
 pub mod theory;
 pub mod workflow;
 
 pub use error::{Error, ErrorKind, Result};
-
-/// Every allocation is counted per thread so the run record can show each step's peak memory.
-#[global_allocator]
-static ALLOCATOR: workflow::memory::TrackingAllocator = workflow::memory::TrackingAllocator;

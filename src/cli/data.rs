@@ -5,8 +5,9 @@ use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::dataset::{FetchProgress, fetch_with_progress, synthesize};
+use crate::dataset::{FetchProgress, fetch_with_progress};
 use crate::error::{Error, Result};
+use crate::synth::synthesize;
 use crate::theory::critical_gamma;
 
 /// The published dataset (Kurjahn et al., Data availability).

@@ -2,6 +2,7 @@
 //! `main.rs` only calls [`main`]; every error ends here as one line on stderr and an exit code.
 
 mod clean;
+mod common;
 mod dag;
 mod data;
 mod plan;
@@ -10,36 +11,14 @@ pub mod run;
 mod simulate;
 mod verify;
 
-use std::any::Any;
 use std::ffi::OsString;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 
 use crate::error::Result;
-use crate::workflow::Registry;
-
-/// The step kinds and environment a `buckle` binary is built with: the paper's, or a test's.
-#[derive(Clone, Copy)]
-pub struct App {
-    pub registry: fn() -> Registry,
-    /// Load (and validate) what steps read besides their inputs, from the data folder.
-    pub environment: fn(&Path) -> Result<Arc<dyn Any + Send + Sync>>,
-    /// Render reports/index.html from a finished run (None: no report).
-    pub report: Option<fn(&run::RunView) -> Result<String>>,
-}
-
-impl App {
-    /// The paper's pipeline.
-    pub fn paper() -> App {
-        App {
-            registry: crate::pipeline::registry,
-            environment: crate::pipeline::environment,
-            report: Some(crate::pipeline::report::render),
-        }
-    }
-}
+pub use crate::workflow::App;
+pub use common::Common;
 
 /// Regenerate "Quantifying gliding forces of filamentous cyanobacteria by self-buckling".
 #[derive(Debug, Parser)]
@@ -47,26 +26,6 @@ impl App {
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
-}
-
-/// Options shared by the commands that build the workflow graph.
-#[derive(Debug, Args, Clone)]
-pub struct Common {
-    /// The workflow file; its folder is the project root (data/, reports/, .buckle/).
-    #[arg(long, default_value = "workflow.yaml", global = true)]
-    pub workflow: PathBuf,
-    /// Cache directory (default: <root>/.buckle/cache).
-    #[arg(long, global = true)]
-    pub cache_dir: Option<PathBuf>,
-    /// Override a parameter: STEP.PARAM=VALUE (VALUE read as YAML). Repeatable.
-    #[arg(long = "set", value_name = "STEP.PARAM=VALUE", global = true)]
-    pub sets: Vec<String>,
-    /// Recompute a step (or instance) even if cached. Repeatable.
-    #[arg(long = "force", value_name = "STEP", global = true)]
-    pub forces: Vec<String>,
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true)]
-    pub jobs: Option<usize>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -150,13 +109,9 @@ pub enum Command {
     },
 }
 
-/// Parse `args`, run the paper's command, print any error; returns the process exit code.
-pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
-    main_with(App::paper(), args)
-}
-
-/// [`main`] with another set of step kinds (tests build a binary with test-only kinds).
-pub fn main_with(app: App, args: impl IntoIterator<Item = OsString>) -> i32 {
+/// Parse `args`, run the command against `app` (the paper's is `crate::paper::app()`; tests
+/// build a binary with test-only kinds), print any error; returns the process exit code.
+pub fn main(app: App, args: impl IntoIterator<Item = OsString>) -> i32 {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {

@@ -1,21 +1,15 @@
 //! `buckle run` and `buckle run-step`: run what the targets need, then write results.json and
 //! the run record.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::Common;
 use super::project::{Project, jobs};
-use super::{App, Common};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
 use crate::workflow::slurm::Slurm;
-use crate::workflow::{Engine, Executor, Local, Outcome, RunOutcome, results};
-
-/// What a report builder sees after a successful run.
-pub struct RunView<'a> {
-    pub engine: &'a Engine,
-    pub outcome: &'a RunOutcome,
-    /// The merged results.json document.
-    pub results: &'a serde_json::Value,
-    pub data_dir: &'a std::path::Path,
-}
+use crate::workflow::{App, Engine, Executor, Local, Outcome, RunOutcome, RunView, results};
 
 /// `--executor`.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -28,11 +22,37 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
     let (project, engine, outcome) = match choice {
         ExecutorChoice::Local => execute(app, common, targets, &Local)?,
         ExecutorChoice::Slurm => {
-            let slurm = Slurm::for_invocation(common)?;
+            let slurm = slurm_for(common)?;
             execute(app, common, targets, &slurm)?
         }
     };
     finish(app, &project, &engine, &outcome)
+}
+
+/// A Slurm executor that re-invokes this binary with the same workflow, cache and `--set`
+/// overrides, and cancels its jobs on Ctrl-C or SIGTERM.
+fn slurm_for(common: &Common) -> Result<Slurm> {
+    let exe = std::env::current_exe()
+        .map_err(|e| Error::failed(format!("cannot find own binary: {e}")))?;
+    let abs = |p: &std::path::Path| {
+        std::path::absolute(p).map_err(|e| Error::input(format!("{}: {e}", p.display())))
+    };
+    let mut args = vec![
+        "--workflow".to_string(),
+        abs(&common.workflow)?.display().to_string(),
+    ];
+    if let Some(c) = &common.cache_dir {
+        args.extend(["--cache-dir".to_string(), abs(c)?.display().to_string()]);
+    }
+    for s in &common.sets {
+        args.extend(["--set".to_string(), s.clone()]);
+    }
+    let chdir = std::env::current_dir().map_err(|e| Error::failed(e.to_string()))?;
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    // A second Ctrl-C still kills us the default way only after cleanup, which is the point.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    Ok(Slurm::new(exe, args, chdir, interrupted))
 }
 
 /// Run and write the run record; shared with `verify`.

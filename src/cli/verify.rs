@@ -193,14 +193,14 @@ mod tests {
                     abs: 0.0,
                 },
                 keys: BTreeMap::from([(
-                    "species.*.lc".to_string(),
+                    "s.*.lc".to_string(),
                     Tolerance {
                         rel: 0.01,
                         abs: 0.0,
                     },
                 )]),
             },
-            results: json!({"theory": {"critical_gamma": 30.5722}, "species": {"a": {"lc": 100.0}}, "t": "mw"}),
+            results: json!({"g": {"gamma": 30.5722}, "s": {"a": {"lc": 100.0}}, "t": "mw"}),
         }
     }
 
@@ -208,21 +208,18 @@ mod tests {
     fn equal_results_pass_and_perturbed_ones_drift() {
         let r = reference();
         assert!(compare(&r, &r.results).is_empty());
-        let within = json!({"theory": {"critical_gamma": 30.5722}, "species": {"a": {"lc": 100.5}}, "t": "mw"});
-        assert!(
-            compare(&r, &within).is_empty(),
-            "1 % tolerance on species.*.lc"
-        );
-        let off = json!({"theory": {"critical_gamma": 30.5723}, "species": {"a": {"lc": 100.0}}, "t": "mw"});
+        let within = json!({"g": {"gamma": 30.5722}, "s": {"a": {"lc": 100.5}}, "t": "mw"});
+        assert!(compare(&r, &within).is_empty(), "1 % tolerance on s.*.lc");
+        let off = json!({"g": {"gamma": 30.5723}, "s": {"a": {"lc": 100.0}}, "t": "mw"});
         let d = compare(&r, &off);
         assert_eq!(d.len(), 1);
-        assert_eq!(d[0].key, "theory.critical_gamma");
+        assert_eq!(d[0].key, "g.gamma");
     }
 
     #[test]
     fn missing_new_and_changed_strings_are_drift() {
         let r = reference();
-        let got = json!({"theory": {"critical_gamma": 30.5722}, "species": {"a": {"lc": 100.0}}, "t": "welch", "x": 1});
+        let got = json!({"g": {"gamma": 30.5722}, "s": {"a": {"lc": 100.0}}, "t": "welch", "x": 1});
         let keys: Vec<String> = compare(&r, &got).into_iter().map(|d| d.key).collect();
         assert_eq!(keys, vec!["t".to_string(), "x".to_string()]);
     }

@@ -1,5 +1,6 @@
-//! The dataset: its schema, loading and validation, the synthetic stand-in generator, and the
-//! download of the published data (`../shared/DESIGN.md`, "Data").
+//! The dataset: its schema, loading and validation, and the download of the published data
+//! (`../shared/DESIGN.md`, "Data"). The synthetic stand-in generator lives above it, in
+//! `crate::synth`.
 //!
 //! Everything an analysis step reads comes through [`load_dataset`], which refuses malformed
 //! input with the file, line and column of each defect.
@@ -15,7 +16,6 @@ pub mod load;
 pub mod manifest;
 pub mod rows;
 pub mod schema;
-pub mod synth;
 pub mod validate;
 pub mod weights;
 
@@ -25,4 +25,3 @@ pub use fetch::{FetchProgress, FetchedFile, fetch, fetch_with_progress};
 pub use hash::data_file_hashes;
 pub use load::{Dataset, load_dataset};
 pub use manifest::{Manifest, Source, SourceKind};
-pub use synth::{SyntheticTruth, synthesize};

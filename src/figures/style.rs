@@ -171,8 +171,45 @@ pub fn superscript(n: i32) -> String {
         .collect()
 }
 
+/// `v` with `sig` significant digits; scientific notation outside [1e-3, 1e5).
+pub fn significant(v: f64, sig: usize) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        let s = format!("{:.*e}", sig.saturating_sub(1), v);
+        // 6.870e-3 → 6.87×10⁻³ reads like the paper
+        return match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                let e: i32 = e.parse().unwrap_or(0);
+                format!("{m}×10{}", superscript(e))
+            }
+            None => s,
+        };
+    }
+    let digits_before = a.log10().floor() as i64 + 1;
+    let decimals = (sig as i64 - digits_before).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn significant_digits() {
+        assert_eq!(super::significant(30.5722, 4), "30.57");
+        assert_eq!(super::significant(7.837, 4), "7.837");
+        assert_eq!(super::significant(6.87e-3, 3), "0.00687");
+        assert_eq!(super::significant(1.5e-22, 3), "1.5×10⁻²²");
+        assert_eq!(super::significant(2.0e6, 2), "2×10⁶");
+        assert_eq!(super::significant(1234.6, 4), "1235");
+        assert_eq!(super::significant(0.5, 4), "0.5000");
+    }
     use super::*;
 
     #[test]

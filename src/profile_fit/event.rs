@@ -221,70 +221,78 @@ fn validate(
     Ok(())
 }
 
-/// Fits one event (see the module doc). `rng` drives only the bootstrap resampling.
-#[allow(non_snake_case)]
-pub fn fit_event(
-    model: &ProfileModel,
-    contours: &EventContours,
+/// Points of an event, made ready for fitting: centred, spike-masked, length-checked.
+struct Preparer<'a> {
+    event: &'a str,
     length_um: f64,
-    bending_modulus_Jm: f64,
-    options: &FitOptions,
-    rng: &mut ChaCha8Rng,
-) -> Result<EventFit, ProfileFitError> {
-    validate(contours, length_um, bending_modulus_Jm, options)?;
-    let ev = contours.event.as_str();
-    let gc = critical_gamma()?;
-    // Centre all points on their mean: the closed-form alignment then works with moments of
-    // size ~L² instead of (field + L)², keeping cancellation harmless.
+    options: &'a FitOptions,
+    /// Mean of all points: the closed-form alignment then works with moments of size ~L²
+    /// instead of (field + L)², keeping cancellation harmless.
+    offset: [f64; 2],
+}
+
+impl Preparer<'_> {
+    fn prepare(
+        &self,
+        f: &super::contour::MeasuredFrame,
+        keep: &[bool],
+    ) -> Result<PreparedFrame, ProfileFitError> {
+        let p =
+            prepare_frame(f, self.offset, keep).ok_or_else(|| ProfileFitError::TooFewPoints {
+                event: self.event.to_string(),
+                frame: f.frame,
+                n_points: keep.iter().filter(|k| **k).count(),
+                min_points: self.options.min_points,
+            })?;
+        let rel = (p.contour_um / self.length_um - 1.0).abs();
+        if rel > self.options.length_tolerance {
+            return Err(ProfileFitError::LengthMismatch {
+                event: self.event.to_string(),
+                frame: f.frame,
+                contour_um: p.contour_um,
+                length_um: self.length_um,
+                tolerance_percent: 100.0 * self.options.length_tolerance,
+            });
+        }
+        Ok(p)
+    }
+}
+
+fn centroid(contours: &EventContours) -> [f64; 2] {
     let count = contours
         .frames
         .iter()
         .map(|f| f.points_um.len())
         .sum::<usize>() as f64;
-    let offset = contours
+    contours
         .frames
         .iter()
         .flat_map(|f| &f.points_um)
         .fold([0.0, 0.0], |a, p| {
             [a[0] + p[0] / count, a[1] + p[1] / count]
-        });
-    let prepare = |f: &super::contour::MeasuredFrame, keep: &[bool]| {
-        let p = prepare_frame(f, offset, keep).ok_or_else(|| ProfileFitError::TooFewPoints {
-            event: ev.to_string(),
-            frame: f.frame,
-            n_points: keep.iter().filter(|k| **k).count(),
-            min_points: options.min_points,
-        })?;
-        let rel = (p.contour_um / length_um - 1.0).abs();
-        if rel > options.length_tolerance {
-            return Err(ProfileFitError::LengthMismatch {
-                event: ev.to_string(),
-                frame: f.frame,
-                contour_um: p.contour_um,
-                length_um,
-                tolerance_percent: 100.0 * options.length_tolerance,
-            });
-        }
-        Ok(p)
-    };
-    let masks: Vec<Vec<bool>> = contours
-        .frames
-        .iter()
-        .map(|f| spike_mask(&f.points_um, options.outlier_sigmas, length_um))
-        .collect();
-    let mut n_outliers: usize = masks
-        .iter()
-        .map(|m| m.iter().filter(|k| !**k).count())
-        .sum();
-    let mut prepared: Vec<PreparedFrame> = contours
-        .frames
-        .iter()
-        .zip(&masks)
-        .map(|(f, m)| prepare(f, m))
-        .collect::<Result<_, _>>()?;
+        })
+}
 
-    // Per-frame grid search; the event's handedness is the one with the smaller summed
-    // grid residual (one reflection for the whole event: the filament buckles to one side).
+/// The per-frame fits of an event, its handedness, and the outliers they rejected.
+struct FrameStage {
+    fits: Vec<FrameFit>,
+    mirrored: bool,
+    n_outliers: usize,
+}
+
+/// Per-frame grid search; the event's handedness is the one with the smaller summed grid
+/// residual (one reflection for the whole event: the filament buckles to one side). Then each
+/// frame is refined, outlier points are rejected against it, and it is refined again if any
+/// went (`prepared` is updated to the kept points).
+fn fit_frames(
+    model: &ProfileModel,
+    contours: &EventContours,
+    prep: &Preparer,
+    masks: &[Vec<bool>],
+    prepared: &mut [PreparedFrame],
+    gc: f64,
+) -> Result<FrameStage, ProfileFitError> {
+    let (length_um, options) = (prep.length_um, prep.options);
     let grids: Vec<[(f64, f64, f64); 2]> = prepared
         .iter()
         .map(|f| grid_search(model, f, length_um))
@@ -292,9 +300,8 @@ pub fn fit_event(
     let total = |h: usize| grids.iter().map(|g| g[h].2).sum::<f64>();
     let mirrored = total(1) < total(0);
     let h = usize::from(mirrored);
-
-    // Refine each frame, reject outlier points against it, and refine again if any went.
-    let mut frame_fits = Vec::with_capacity(prepared.len());
+    let mut fits = Vec::with_capacity(prepared.len());
+    let mut n_outliers = 0;
     for (k, (frame, grid)) in contours.frames.iter().zip(&grids).enumerate() {
         let start = (grid[h].0, grid[h].1);
         let mut fit = refine_frame(
@@ -322,7 +329,7 @@ pub fn fit_event(
                 keep[prepared[k].index[*j]] = false;
             }
             n_outliers += bad.len();
-            prepared[k] = prepare(frame, &keep)?;
+            prepared[k] = prep.prepare(frame, &keep)?;
             fit = refine_frame(
                 model,
                 &prepared[k],
@@ -333,38 +340,25 @@ pub fn fit_event(
                 options.frame_iters,
             )?;
         }
-        frame_fits.push(fit);
+        fits.push(fit);
     }
-
-    // Global fit from the per-frame averages.
-    // Report the per-frame placements in measured coordinates (they were fitted centred).
-    for f in &mut frame_fits {
-        f.alignment.translation_um[0] += offset[0];
-        f.alignment.translation_um[1] += offset[1];
-    }
-    let starts: Vec<(f64, f64, f64)> = frame_fits
-        .iter()
-        .map(|f| (f.gamma.ln(), f.time_fraction, f.time_s))
-        .collect();
-    let x0 = start_from_frames(&starts);
-    let problem = GlobalProblem {
-        model,
-        frames: &prepared,
-        length_um,
+    Ok(FrameStage {
+        fits,
         mirrored,
-    };
-    let ones = vec![1.0; prepared.len()];
-    let (x, _) = problem.minimise(&x0, &ones, options.global_iters, ev)?;
-    if x[2] >= 1.0 {
-        return Err(ProfileFitError::BeyondLibrary {
-            event: ev.to_string(),
-            contact_fraction: x[2],
-        });
-    }
-    let alignment = problem.alignment(&x, &ones)?;
+        n_outliers,
+    })
+}
 
-    // Bootstrap over frames.
-    let n = prepared.len();
+/// Bootstrap over frames: integer resampling weights, each replicate re-minimised from the
+/// full-data optimum `x`.
+fn bootstrap(
+    problem: &GlobalProblem,
+    x: &[f64; 3],
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+    ev: &str,
+) -> Result<Vec<[f64; 3]>, ProfileFitError> {
+    let n = problem.frames.len();
     let mut reps: Vec<[f64; 3]> = Vec::with_capacity(options.bootstrap_replicates);
     for _ in 0..options.bootstrap_replicates {
         let mut weights = vec![0.0; n];
@@ -385,9 +379,137 @@ pub fn fit_event(
                 why: "no bootstrap sample with two distinct frames".into(),
             });
         }
-        reps.push(problem.minimise(&x, &weights, options.global_iters, ev)?.0);
+        reps.push(problem.minimise(x, &weights, options.global_iters, ev)?.0);
+    }
+    Ok(reps)
+}
+
+/// Interpolation error of the library (module doc): the larger |Δ|/3 of the two coarse
+/// refits, in ln Γ and ln t₀.
+fn library_errors(
+    model: &ProfileModel,
+    problem: &GlobalProblem,
+    x: &[f64; 3],
+    options: &FitOptions,
+    ev: &str,
+) -> Result<(f64, f64), ProfileFitError> {
+    let ones = vec![1.0; problem.frames.len()];
+    let ln_t0 = |m: &ProfileModel, r: &[f64; 3]| r[1] - m.time_to_90(r[0]).ln();
+    let (mut lib_g, mut lib_t) = (0.0f64, 0.0f64);
+    for coarse in model.coarse() {
+        let p = GlobalProblem {
+            model: coarse,
+            ..*problem
+        };
+        let (xc, _) = p.minimise(x, &ones, options.global_iters, ev)?;
+        lib_g = lib_g.max((xc[0] - x[0]).abs() / 3.0);
+        lib_t = lib_t.max((ln_t0(coarse, &xc) - ln_t0(model, x)).abs() / 3.0);
+    }
+    Ok((lib_g, lib_t))
+}
+
+/// The global model drawn in measured coordinates frame by frame, and the summed weighted
+/// square distance of the kept points to it.
+fn overlays(
+    model: &ProfileModel,
+    contours: &EventContours,
+    prepared: &[PreparedFrame],
+    x: &[f64; 3],
+    alignment: &Alignment,
+    prep: &Preparer,
+) -> Result<(Vec<FrameOverlay>, f64), ProfileFitError> {
+    let (length_um, offset, ln_gamma) = (prep.length_um, prep.offset, x[0]);
+    let mut out = Vec::with_capacity(prepared.len());
+    let mut residual = 0.0;
+    for (frame, p) in contours.frames.iter().zip(prepared) {
+        let u = frame_fraction(x, frame.time_s);
+        let verts = model.contour(ln_gamma, u)?;
+        let points_um = verts
+            .iter()
+            .map(|q| {
+                let r = alignment.apply([length_um * q[0], length_um * q[1]]);
+                [r[0] + offset[0], r[1] + offset[1]]
+            })
+            .collect();
+        out.push(FrameOverlay {
+            frame: frame.frame,
+            time_s: frame.time_s,
+            points_um,
+        });
+        let d = point_distances(model, p, length_um, ln_gamma, u, alignment)?;
+        residual += d.iter().zip(&p.w).map(|(d, w)| w * d * d).sum::<f64>();
+    }
+    Ok((out, residual))
+}
+
+/// Fits one event (see the module doc). `rng` drives only the bootstrap resampling.
+#[allow(non_snake_case)]
+pub fn fit_event(
+    model: &ProfileModel,
+    contours: &EventContours,
+    length_um: f64,
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+) -> Result<EventFit, ProfileFitError> {
+    validate(contours, length_um, bending_modulus_Jm, options)?;
+    let ev = contours.event.as_str();
+    let gc = critical_gamma()?;
+    let prep = Preparer {
+        event: ev,
+        length_um,
+        options,
+        offset: centroid(contours),
+    };
+    let offset = prep.offset;
+    let masks: Vec<Vec<bool>> = contours
+        .frames
+        .iter()
+        .map(|f| spike_mask(&f.points_um, options.outlier_sigmas, length_um))
+        .collect();
+    let spikes: usize = masks
+        .iter()
+        .map(|m| m.iter().filter(|k| !**k).count())
+        .sum();
+    let mut prepared: Vec<PreparedFrame> = contours
+        .frames
+        .iter()
+        .zip(&masks)
+        .map(|(f, m)| prep.prepare(f, m))
+        .collect::<Result<_, _>>()?;
+    let stage = fit_frames(model, contours, &prep, &masks, &mut prepared, gc)?;
+    let (mirrored, n_outliers) = (stage.mirrored, spikes + stage.n_outliers);
+    // Report the per-frame placements in measured coordinates (they were fitted centred).
+    let mut frame_fits = stage.fits;
+    for f in &mut frame_fits {
+        f.alignment.translation_um[0] += offset[0];
+        f.alignment.translation_um[1] += offset[1];
     }
 
+    // Global fit from the per-frame averages.
+    let starts: Vec<(f64, f64, f64)> = frame_fits
+        .iter()
+        .map(|f| (f.gamma.ln(), f.time_fraction, f.time_s))
+        .collect();
+    let x0 = start_from_frames(&starts);
+    let problem = GlobalProblem {
+        model,
+        frames: &prepared,
+        length_um,
+        mirrored,
+    };
+    let ones = vec![1.0; prepared.len()];
+    let (x, _) = problem.minimise(&x0, &ones, options.global_iters, ev)?;
+    if x[2] >= 1.0 {
+        return Err(ProfileFitError::BeyondLibrary {
+            event: ev.to_string(),
+            contact_fraction: x[2],
+        });
+    }
+    let alignment = problem.alignment(&x, &ones)?;
+    let reps = bootstrap(&problem, &x, options, rng, ev)?;
+
+    let n = prepared.len();
     let ln_gamma = x[0];
     let gamma = ln_gamma.exp();
     let tau90 = x[1].exp();
@@ -396,18 +518,7 @@ pub fn fit_event(
     let lg_reps: Vec<f64> = reps.iter().map(|r| r[0]).collect();
     let lt_reps: Vec<f64> = reps.iter().map(ln_t0).collect();
     let (boot_g, boot_t) = (sd(&lg_reps), sd(&lt_reps));
-    // Interpolation error of the library (module doc): the larger of the two coarse refits.
-    let (mut lib_g, mut lib_t) = (0.0f64, 0.0f64);
-    for coarse in model.coarse() {
-        let p = GlobalProblem {
-            model: coarse,
-            ..problem
-        };
-        let (xc, _) = p.minimise(&x, &ones, options.global_iters, ev)?;
-        let ln_t0_c = xc[1] - coarse.time_to_90(xc[0]).ln();
-        lib_g = lib_g.max((xc[0] - x[0]).abs() / 3.0);
-        lib_t = lib_t.max((ln_t0_c - ln_t0(&x)).abs() / 3.0);
-    }
+    let (lib_g, lib_t) = library_errors(model, &problem, &x, options, ev)?;
     let sd_g = boot_g.hypot(lib_g);
     let sd_t = boot_t.hypot(lib_t);
     let z = options.interval_z;
@@ -417,28 +528,7 @@ pub fn fit_event(
     let gamma_interval = log_interval(gamma, sd_g, z);
     let f = active_force_from_gamma(gamma, length_um, bending_modulus_Jm);
     let eta = friction_from_time_scale(t0, length_um, bending_modulus_Jm);
-
-    // Overlays: the global model in measured coordinates, frame by frame.
-    let mut overlays = Vec::with_capacity(n);
-    let mut residual = 0.0;
-    for (frame, p) in contours.frames.iter().zip(&prepared) {
-        let u = frame_fraction(&x, frame.time_s);
-        let verts = model.contour(ln_gamma, u)?;
-        let points_um = verts
-            .iter()
-            .map(|q| {
-                let r = alignment.apply([length_um * q[0], length_um * q[1]]);
-                [r[0] + offset[0], r[1] + offset[1]]
-            })
-            .collect();
-        overlays.push(FrameOverlay {
-            frame: frame.frame,
-            time_s: frame.time_s,
-            points_um,
-        });
-        let d = point_distances(model, p, length_um, ln_gamma, u, &alignment)?;
-        residual += d.iter().zip(&p.w).map(|(d, w)| w * d * d).sum::<f64>();
-    }
+    let (overlays, residual) = overlays(model, contours, &prepared, &x, &alignment, &prep)?;
     let mut alignment_out = alignment;
     alignment_out.translation_um = [
         alignment.translation_um[0] + offset[0],

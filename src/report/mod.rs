@@ -1,17 +1,173 @@
-//! The HTML report: one self-contained `reports/index.html` (inline SVG and CSS, no network,
-//! no script) showing every panel with its caption and provenance, the numbers table, the
-//! accuracy-versus-time section, the run summary and the notes on skipped items.
-//!
-//! Rendered with minijinja, HTML auto-escaping on: every string that comes from data (species
-//! names, notes, step ids) is escaped; only panel SVG, which the figure toolkit generates and
-//! [`crate::figures::check::check_svg`] validates, is inserted verbatim.
+//! The paper's HTML report, assembled from a finished run: panels with provenance, the numbers
+//! table, accuracy-versus-time curves and the run summary.
 
-pub(crate) mod format;
-mod model;
-mod render;
+mod accuracy;
+pub mod html;
+mod numbers;
+pub mod paper_values;
+mod provenance;
+mod sections;
 
-pub use model::{
-    DataSource, NumberRow, Panel, Provenance, ReportHeader, ReportInput, RunRow, Section,
-    StepState, Value,
+use crate::error::{Error, Result};
+use crate::report::html::{
+    DataSource, ReportHeader, ReportInput, RunRow, StepState, render_report,
 };
-pub use render::{ReportError, render_report};
+use crate::synth::SyntheticTruth;
+use crate::workflow::Outcome;
+use crate::workflow::RunView;
+
+/// Render reports/index.html.
+pub fn render(view: &RunView) -> Result<String> {
+    let dataset = crate::steps::data::dataset_of(view.engine)?;
+    let source = match dataset.manifest.source.kind {
+        crate::dataset::manifest::SourceKind::Synthetic => DataSource::Synthetic {
+            stands_in_for: dataset
+                .manifest
+                .source
+                .stands_in_for
+                .clone()
+                .unwrap_or_default(),
+            generator: dataset
+                .manifest
+                .source
+                .generator
+                .clone()
+                .unwrap_or_default(),
+            seed: dataset.manifest.source.seed.unwrap_or(0),
+        },
+        _ => DataSource::Doi {
+            doi: dataset
+                .manifest
+                .source
+                .stands_in_for
+                .clone()
+                .unwrap_or_default(),
+        },
+    };
+    let hashes =
+        crate::dataset::data_file_hashes(view.data_dir).map_err(|e| Error::input(e.to_string()))?;
+    let joined: String = hashes.iter().map(|(k, v)| format!("{k}={v}\n")).collect();
+    let header = ReportHeader {
+        title:
+            "Quantifying gliding forces of filamentous cyanobacteria by self-buckling — reproduced"
+                .into(),
+        source,
+        run_date: run_date(view.outcome.record.started_unix_s),
+        code_version: match git_commit(view.data_dir) {
+            Some(c) => format!("buckle {} (git {c})", env!("CARGO_PKG_VERSION")),
+            None => format!("buckle {}", env!("CARGO_PKG_VERSION")),
+        },
+        dataset_hash: format!("blake3:{}", blake3::hash(joined.as_bytes()).to_hex()),
+    };
+    let run_summary = view
+        .outcome
+        .record
+        .steps
+        .iter()
+        .filter(|s| matches!(s.outcome, Outcome::Ran | Outcome::Cached))
+        .map(|s| RunRow {
+            step: s.id.clone(),
+            state: if s.outcome == Outcome::Ran {
+                StepState::Ran
+            } else {
+                StepState::Fresh
+            },
+            wall_time_s: s.wall_s,
+            peak_memory_bytes: (s.outcome == Outcome::Ran).then_some(s.peak_bytes),
+        })
+        .collect();
+    let mut notes: Vec<String> = Vec::new();
+    let sections = sections::sections(view, &mut notes);
+    for (fid, title) in sections::FIGURES {
+        if sections.iter().any(|s| s.id == fid) {
+            continue;
+        }
+        let declared = view.engine.spec.steps.iter().any(|s| {
+            s.id.starts_with(fid) && s.id[fid.len()..].chars().all(|c| c.is_ascii_lowercase())
+        });
+        let name = title.split(" — ").next().unwrap_or(title);
+        notes.push(if declared {
+            format!("{name}: not part of this run (run without targets for every panel)")
+        } else {
+            format!("{name}: not drawn — workflow.yaml has no panel step for it")
+        });
+    }
+    let truth: Option<SyntheticTruth> = view
+        .outcome
+        .artifacts
+        .get("truth")
+        .and_then(|a| serde_json::from_value::<Option<SyntheticTruth>>(a.record.clone()).ok())
+        .flatten();
+    let numbers = numbers::rows(view, truth.as_ref())?;
+    if !numbers.is_empty() {
+        notes.push(
+            "Numbers table: ± of the reproduced values and the truth is half the inter-quartile \
+             distance of the population (Lc: the logistic width ΔLc; k: standard error); the \
+             paper's ± as printed there."
+                .into(),
+        );
+    }
+    let accuracy = accuracy::panels(view)?;
+    for (id, a) in &view.outcome.artifacts {
+        for n in &a.notes {
+            notes.push(format!("{id}: {n}"));
+        }
+    }
+    let input = ReportInput {
+        header,
+        sections,
+        numbers,
+        accuracy,
+        run_summary,
+        notes,
+    };
+    render_report(&input).map_err(|e| Error::failed(format!("report: {e}")))
+}
+
+/// The commit checked out in the project (the folder holding `data/`), read from `.git` without
+/// running git: HEAD, then the ref it names, loose or packed. `None` outside a repository.
+fn git_commit(data_dir: &std::path::Path) -> Option<String> {
+    let root = data_dir.parent()?;
+    let git = root.join(".git");
+    let head = std::fs::read_to_string(git.join("HEAD")).ok()?;
+    let head = head.trim();
+    let hash = match head.strip_prefix("ref: ") {
+        None => head.to_string(),
+        Some(r) => match std::fs::read_to_string(git.join(r)) {
+            Ok(h) => h.trim().to_string(),
+            Err(_) => std::fs::read_to_string(git.join("packed-refs"))
+                .ok()?
+                .lines()
+                .find_map(|l| l.strip_suffix(r).map(|h| h.trim().to_string()))?,
+        },
+    };
+    (hash.len() >= 12 && hash.chars().all(|c| c.is_ascii_hexdigit()))
+        .then(|| hash[..12].to_string())
+}
+
+/// `YYYY-MM-DD` (UTC) of a Unix time, by the civil-from-days algorithm (H. Hinnant), to keep
+/// a date library out of the build for one line of the report.
+fn run_date(unix_s: u64) -> String {
+    let z = (unix_s / 86_400) as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_date;
+
+    #[test]
+    fn civil_dates() {
+        assert_eq!(run_date(0), "1970-01-01");
+        assert_eq!(run_date(951_782_400), "2000-02-29");
+        assert_eq!(run_date(1_797_206_400), "2026-12-14");
+    }
+}

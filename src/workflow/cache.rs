@@ -18,7 +18,6 @@ use std::collections::BTreeMap;
 use std::fs::{self, File};
 use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use polars::prelude::{ParquetReader, ParquetWriter, SerReader};
 use serde::{Deserialize, Serialize};
@@ -51,8 +50,6 @@ pub struct Cache {
 pub struct CacheLock {
     _file: File,
 }
-
-static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
 /// Write `bytes` to `path` and force them to disk.
 fn write_synced(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -178,12 +175,11 @@ impl Cache {
         if self.contains(key) {
             return Ok(());
         }
-        let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-        let tmp = self
-            .root
-            .join("tmp")
-            .join(format!("{key}-{}-{n}", std::process::id()));
-        fs::create_dir_all(&tmp)?;
+        // Removed on drop if anything below fails; kept (renamed into place) on success.
+        let staging = tempfile::Builder::new()
+            .prefix(&format!("{key}-"))
+            .tempdir_in(self.root.join("tmp"))?;
+        let tmp = staging.path();
         let mut files = BTreeMap::new();
         let record = RecordFile {
             kind: artifact.kind.clone(),
@@ -217,13 +213,13 @@ impl Cache {
         let manifest_bytes =
             serde_json::to_vec_pretty(&manifest).map_err(|e| Error::failed(e.to_string()))?;
         write_synced(&tmp.join("MANIFEST.json"), &manifest_bytes)?;
-        sync_dir(&tmp);
+        sync_dir(tmp);
         let dest = self.entry_dir(key);
         if dest.exists() {
             // A leftover without manifest (or a corrupt one we discard now): replace it.
             fs::remove_dir_all(&dest)?;
         }
-        fs::rename(&tmp, &dest)?;
+        fs::rename(staging.keep(), &dest)?;
         sync_dir(&self.root.join("entries"));
         Ok(())
     }
@@ -272,14 +268,10 @@ fn fault_injection_pause() {
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir)?;
-    let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let name = path
-        .file_name()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()));
-    write_synced(&tmp, bytes)?;
-    fs::rename(&tmp, path)?;
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
     sync_dir(dir);
     Ok(())
 }

@@ -9,10 +9,8 @@ use std::sync::Arc;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::Deserialize;
 
 use super::artifact::Artifact;
-use super::kind::StepKind;
 use crate::error::{Error, Result};
 
 /// The run-time view of one step instance.
@@ -80,7 +78,7 @@ impl StepContext {
         self.reads.iter().any(|r| r == rel)
     }
 
-    fn find(&self, step: &str) -> Option<(&String, &Arc<Artifact>)> {
+    pub(crate) fn find(&self, step: &str) -> Option<(&String, &Arc<Artifact>)> {
         let get = |id: &str| {
             self.inputs
                 .iter()
@@ -109,44 +107,8 @@ impl StepContext {
         })
     }
 
-    /// The typed record of the input `step` (or `step/<my species>`), produced by kind `K`.
-    pub fn input<K: StepKind>(&self, step: &str) -> Result<K::Output> {
-        let (id, a) = self.find(step).ok_or_else(|| {
-            Error::failed(format!(
-                "{}: no input '{step}' (add it to needs)",
-                self.instance
-            ))
-        })?;
-        decode::<K>(id, a)
-    }
-
-    /// All fanned-out inputs `step/<species>`, in species order of the manifest.
-    pub fn inputs<K: StepKind>(&self, step: &str) -> Result<Vec<(String, K::Output)>> {
-        let prefix = format!("{step}/");
-        let mut out = Vec::new();
-        for (id, a) in &self.inputs {
-            if let Some(sp) = id.strip_prefix(&prefix) {
-                out.push((sp.to_string(), decode::<K>(id, a)?));
-            }
-        }
-        Ok(out)
-    }
-
     /// Path-free root for a step's scratch use; steps should not write files themselves.
     pub fn data_dir(&self) -> &Path {
         &self.data_dir
     }
-}
-
-fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
-    if a.kind != K::NAME {
-        return Err(Error::failed(format!(
-            "input {id} was produced by kind '{}', expected '{}'",
-            a.kind,
-            K::NAME
-        )));
-    }
-    // Decode from a borrow: the profile library's record is megabytes, not worth a copy.
-    K::Output::deserialize(&a.record)
-        .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
 }

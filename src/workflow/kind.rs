@@ -189,3 +189,43 @@ impl Registry {
         self.kinds.keys().copied().collect()
     }
 }
+
+// The typed face of a step's inputs needs `StepKind`, which in turn names `StepContext` in its
+// `run`: defining these methods here keeps `context` free of `kind` (no import cycle).
+impl StepContext {
+    /// The typed record of the input `step` (or `step/<my species>`), produced by kind `K`.
+    pub fn input<K: StepKind>(&self, step: &str) -> Result<K::Output> {
+        let (id, a) = self.find(step).ok_or_else(|| {
+            Error::failed(format!(
+                "{}: no input '{step}' (add it to needs)",
+                self.instance
+            ))
+        })?;
+        decode::<K>(id, a)
+    }
+
+    /// All fanned-out inputs `step/<species>`, in species order of the manifest.
+    pub fn inputs<K: StepKind>(&self, step: &str) -> Result<Vec<(String, K::Output)>> {
+        let prefix = format!("{step}/");
+        let mut out = Vec::new();
+        for (id, a) in &self.inputs {
+            if let Some(sp) = id.strip_prefix(&prefix) {
+                out.push((sp.to_string(), decode::<K>(id, a)?));
+            }
+        }
+        Ok(out)
+    }
+}
+
+fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
+    if a.kind != K::NAME {
+        return Err(Error::failed(format!(
+            "input {id} was produced by kind '{}', expected '{}'",
+            a.kind,
+            K::NAME
+        )));
+    }
+    // Decode from a borrow: the profile library's record is megabytes, not worth a copy.
+    K::Output::deserialize(&a.record)
+        .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
+}

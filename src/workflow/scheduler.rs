@@ -10,25 +10,19 @@ use std::sync::Arc;
 use std::sync::mpsc;
 use std::time::Instant;
 
-use super::Engine;
 use super::artifact::Artifact;
 use super::cache::Cache;
 use super::context::StepContext;
-use super::graph::Graph;
+use super::engine::Engine;
+use super::executor::{Execution, Executor};
+use super::key::KeyParts;
+use super::kind::DynKind;
 use super::memory;
 use super::plan::PlanRow;
 use super::progress::Progress;
 use super::record::{Outcome, StepRecord};
 use super::seed::step_seed;
-use super::spec::Spec;
 use crate::error::Error;
-
-/// What executing a set of steps produced.
-pub struct Execution {
-    pub artifacts: BTreeMap<usize, Arc<Artifact>>,
-    pub records: Vec<StepRecord>,
-    pub errors: Vec<Error>,
-}
 
 struct Done {
     index: usize,
@@ -37,166 +31,254 @@ struct Done {
     peak_bytes: u64,
 }
 
+/// This machine, `jobs` threads.
+pub struct Local;
+
+impl Executor for Local {
+    fn execute(
+        &self,
+        engine: &Engine,
+        rows: &[PlanRow],
+        to_run: &BTreeSet<usize>,
+        available: BTreeMap<usize, Arc<Artifact>>,
+        jobs: usize,
+    ) -> Execution {
+        execute(engine, rows, to_run, available, jobs)
+    }
+}
+
 /// Run the instances `to_run` (a subset of `rows`), with `available` holding every cached
 /// artifact they may need.
 pub fn execute(
     engine: &Engine,
     rows: &[PlanRow],
     to_run: &BTreeSet<usize>,
-    mut available: BTreeMap<usize, Arc<Artifact>>,
+    available: BTreeMap<usize, Arc<Artifact>>,
     jobs: usize,
 ) -> Execution {
-    let spec: &Spec = &engine.spec;
-    let graph: &Graph = &engine.graph;
-    let row_of: BTreeMap<usize, &PlanRow> = rows.iter().map(|r| (r.index, r)).collect();
-    let mut records = Vec::new();
-    let mut errors = Vec::new();
-    let mut started: BTreeSet<usize> = BTreeSet::new();
-    let mut blocked: BTreeSet<usize> = BTreeSet::new();
-    let progress = Progress::new(to_run.len());
+    let mut run = Coordinator {
+        engine,
+        row_of: rows.iter().map(|r| (r.index, r)).collect(),
+        to_run,
+        exec: Execution {
+            artifacts: available,
+            records: Vec::new(),
+            errors: Vec::new(),
+        },
+        started: BTreeSet::new(),
+        blocked: BTreeSet::new(),
+        progress: Progress::new(to_run.len()),
+    };
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
     {
         Ok(p) => p,
         Err(e) => {
-            errors.push(Error::failed(format!(
+            run.exec.errors.push(Error::failed(format!(
                 "cannot start {jobs} worker threads: {e}"
             )));
-            return Execution {
-                artifacts: available,
-                records,
-                errors,
-            };
+            return run.exec;
         }
     };
     let (tx, rx) = mpsc::channel::<Done>();
     pool.in_place_scope(|scope| {
         let mut running = 0usize;
         loop {
-            for &i in to_run {
-                if started.contains(&i) || blocked.contains(&i) {
-                    continue;
-                }
-                let inst = &graph.instances[i];
-                if !inst.needs.iter().all(|n| available.contains_key(n)) {
-                    continue;
-                }
-                started.insert(i);
-                running += 1;
-                let step = &spec.steps[inst.step];
-                let Some(kind) = engine.registry.get(&step.kind).cloned() else {
-                    continue;
-                };
-                let ctx = StepContext {
-                    instance: inst.id.clone(),
-                    species: inst.species.clone(),
-                    seed: step_seed(spec.seed, &inst.id),
-                    data_dir: engine.data_dir.clone(),
-                    reads: kind.reads(&step.params, inst.species.as_deref()),
-                    inputs: inst
-                        .needs
-                        .iter()
-                        .map(|&n| (graph.instances[n].id.clone(), available[&n].clone()))
-                        .collect(),
-                    env: engine.env.clone(),
-                };
-                let params = step.params.clone();
-                let cache: Cache = engine.cache.clone();
-                let key = row_of.get(&i).map(|r| r.key.clone()).unwrap_or_default();
-                let parts = row_of.get(&i).map(|r| r.parts.clone());
-                let tx = tx.clone();
-                progress.start(&inst.id);
-                scope.spawn(move |_| {
-                    let t0 = Instant::now();
-                    let base = memory::reset_peak();
-                    let result = catch_unwind(AssertUnwindSafe(|| kind.run(&params, &ctx)))
-                        .unwrap_or_else(|p| {
-                            let msg = p
-                                .downcast_ref::<String>()
-                                .cloned()
-                                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                                .unwrap_or_else(|| "unknown panic".into());
-                            Err(Error::failed(format!("panicked (a bug): {msg}")))
-                        })
-                        .and_then(|a| {
-                            cache.store(&key, &ctx.instance, &a)?;
-                            if let Some(parts) = &parts {
-                                cache.set_pointer(&ctx.instance, parts)?;
-                            }
-                            Ok(a)
-                        });
-                    let peak_bytes = memory::peak_since(base);
-                    let _ = tx.send(Done {
-                        index: i,
-                        result,
-                        wall_s: t0.elapsed().as_secs_f64(),
-                        peak_bytes,
+            for i in run.ready() {
+                run.started.insert(i);
+                if let Some(job) = run.job(i) {
+                    running += 1;
+                    run.progress.start(&job.ctx.instance);
+                    let tx = tx.clone();
+                    scope.spawn(move |_| {
+                        let _ = tx.send(job.compute());
                     });
-                });
+                }
             }
             if running == 0 {
                 break;
             }
             let Ok(done) = rx.recv() else { break };
             running -= 1;
-            let inst = &graph.instances[done.index];
-            let kind = spec.steps[inst.step].kind.clone();
-            let key = row_of
-                .get(&done.index)
-                .map(|r| r.key.clone())
-                .unwrap_or_default();
-            match done.result {
-                Ok(a) => {
-                    progress.finish(&inst.id, done.wall_s);
-                    records.push(StepRecord {
-                        id: inst.id.clone(),
-                        kind,
-                        outcome: Outcome::Ran,
-                        key,
-                        wall_s: done.wall_s,
-                        peak_bytes: done.peak_bytes,
-                        error: None,
-                    });
-                    available.insert(done.index, Arc::new(a));
-                }
-                Err(e) => {
-                    progress.fail(&inst.id);
-                    let e = e.context(format!("step {}", inst.id));
-                    records.push(StepRecord {
-                        id: inst.id.clone(),
-                        kind,
-                        outcome: Outcome::Failed,
-                        key,
-                        wall_s: done.wall_s,
-                        peak_bytes: done.peak_bytes,
-                        error: Some(e.message.clone()),
-                    });
-                    errors.push(e);
-                    let below = graph.descendants(&BTreeSet::from([done.index]));
-                    for d in below {
-                        if d != done.index && to_run.contains(&d) && blocked.insert(d) {
-                            let di = &graph.instances[d];
-                            records.push(StepRecord {
-                                id: di.id.clone(),
-                                kind: spec.steps[di.step].kind.clone(),
-                                outcome: Outcome::Skipped,
-                                key: row_of.get(&d).map(|r| r.key.clone()).unwrap_or_default(),
-                                wall_s: 0.0,
-                                peak_bytes: 0,
-                                error: Some(format!("not run: {} failed", inst.id)),
-                            });
-                        }
-                    }
-                }
-            }
+            run.settle(done);
         }
     });
-    progress.done();
-    records.sort_by(|a, b| a.id.cmp(&b.id));
-    Execution {
-        artifacts: available,
-        records,
-        errors,
+    run.progress.done();
+    run.exec.records.sort_by(|a, b| a.id.cmp(&b.id));
+    run.exec
+}
+
+/// The coordinator's state: what started, what is blocked by a failure, what was recorded.
+struct Coordinator<'a> {
+    engine: &'a Engine,
+    row_of: BTreeMap<usize, &'a PlanRow>,
+    to_run: &'a BTreeSet<usize>,
+    exec: Execution,
+    started: BTreeSet<usize>,
+    blocked: BTreeSet<usize>,
+    progress: Progress,
+}
+
+/// One step instance, ready to compute on a worker: everything it needs is owned.
+struct Job {
+    index: usize,
+    kind: Arc<dyn DynKind>,
+    params: serde_json::Value,
+    ctx: StepContext,
+    cache: Cache,
+    key: String,
+    parts: Option<KeyParts>,
+}
+
+impl Job {
+    /// Compute, catch a panic as a bug report, store the entry (and the key parts `plan` diffs
+    /// against next time).
+    fn compute(self) -> Done {
+        let t0 = Instant::now();
+        let base = memory::reset_peak();
+        let result = catch_unwind(AssertUnwindSafe(|| self.kind.run(&self.params, &self.ctx)))
+            .unwrap_or_else(|p| {
+                let msg = p
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "unknown panic".into());
+                Err(Error::failed(format!("panicked (a bug): {msg}")))
+            })
+            .and_then(|a| {
+                self.cache.store(&self.key, &self.ctx.instance, &a)?;
+                if let Some(parts) = &self.parts {
+                    self.cache.set_pointer(&self.ctx.instance, parts)?;
+                }
+                Ok(a)
+            });
+        Done {
+            index: self.index,
+            result,
+            wall_s: t0.elapsed().as_secs_f64(),
+            peak_bytes: memory::peak_since(base),
+        }
+    }
+}
+
+impl Coordinator<'_> {
+    /// Instances not yet started or blocked whose inputs are all available.
+    fn ready(&self) -> Vec<usize> {
+        self.to_run
+            .iter()
+            .copied()
+            .filter(|i| !self.started.contains(i) && !self.blocked.contains(i))
+            .filter(|&i| {
+                self.engine.graph.instances[i]
+                    .needs
+                    .iter()
+                    .all(|n| self.exec.artifacts.contains_key(n))
+            })
+            .collect()
+    }
+
+    /// The job of instance `i`: its kind, params, context (seed, declared reads, inputs).
+    fn job(&self, i: usize) -> Option<Job> {
+        let (spec, graph) = (&self.engine.spec, &self.engine.graph);
+        let inst = &graph.instances[i];
+        let step = &spec.steps[inst.step];
+        let kind = self.engine.registry.get(&step.kind).cloned()?;
+        let ctx = StepContext {
+            instance: inst.id.clone(),
+            species: inst.species.clone(),
+            seed: step_seed(spec.seed, &inst.id),
+            data_dir: self.engine.data_dir.clone(),
+            reads: kind.reads(&step.params, inst.species.as_deref()),
+            inputs: inst
+                .needs
+                .iter()
+                .map(|&n| {
+                    (
+                        graph.instances[n].id.clone(),
+                        self.exec.artifacts[&n].clone(),
+                    )
+                })
+                .collect(),
+            env: self.engine.env.clone(),
+        };
+        let row = self.row_of.get(&i);
+        Some(Job {
+            index: i,
+            kind,
+            params: step.params.clone(),
+            ctx,
+            cache: self.engine.cache.clone(),
+            key: row.map(|r| r.key.clone()).unwrap_or_default(),
+            parts: row.map(|r| r.parts.clone()),
+        })
+    }
+
+    /// The run record of instance `i` — the one place a step record is built.
+    fn record(
+        &self,
+        i: usize,
+        outcome: Outcome,
+        wall_s: f64,
+        peak_bytes: u64,
+        error: Option<String>,
+    ) -> StepRecord {
+        let inst = &self.engine.graph.instances[i];
+        StepRecord {
+            id: inst.id.clone(),
+            kind: self.engine.spec.steps[inst.step].kind.clone(),
+            outcome,
+            key: self
+                .row_of
+                .get(&i)
+                .map(|r| r.key.clone())
+                .unwrap_or_default(),
+            wall_s,
+            peak_bytes,
+            error,
+        }
+    }
+
+    /// A finished job: keep its artifact, or record the failure and skip its descendants.
+    fn settle(&mut self, done: Done) {
+        let id = self.engine.graph.instances[done.index].id.clone();
+        match done.result {
+            Ok(a) => {
+                self.progress.finish(&id, done.wall_s);
+                let r = self.record(done.index, Outcome::Ran, done.wall_s, done.peak_bytes, None);
+                self.exec.records.push(r);
+                self.exec.artifacts.insert(done.index, Arc::new(a));
+            }
+            Err(e) => {
+                self.progress.fail(&id);
+                let e = e.context(format!("step {id}"));
+                let r = self.record(
+                    done.index,
+                    Outcome::Failed,
+                    done.wall_s,
+                    done.peak_bytes,
+                    Some(e.message.clone()),
+                );
+                self.exec.records.push(r);
+                self.exec.errors.push(e);
+                self.skip_below(done.index, &id);
+            }
+        }
+    }
+
+    fn skip_below(&mut self, failed: usize, failed_id: &str) {
+        let below = self.engine.graph.descendants(&BTreeSet::from([failed]));
+        for d in below {
+            if d != failed && self.to_run.contains(&d) && self.blocked.insert(d) {
+                let r = self.record(
+                    d,
+                    Outcome::Skipped,
+                    0.0,
+                    0,
+                    Some(format!("not run: {failed_id} failed")),
+                );
+                self.exec.records.push(r);
+            }
+        }
     }
 }

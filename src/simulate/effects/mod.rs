@@ -7,28 +7,19 @@
 
 pub mod bending;
 pub mod bonds;
+pub mod effect;
 pub mod friction;
+pub mod geometry;
 pub mod obstacle;
 pub mod propulsion;
 pub mod self_avoidance;
 pub mod thermal_noise;
+pub mod wca;
 
-use super::Vec2;
 use super::scene::{ObstacleSpec, Scene};
-
-/// A force contribution to the overdamped equation `γ dx/dt = F`.
-pub trait Effect: Send {
-    /// The scene key of this effect.
-    fn name(&self) -> &'static str;
-    /// Adds this effect's force on every bead to `forces` (same length as `positions`).
-    fn add_forces(&mut self, positions: &[Vec2], forces: &mut [Vec2]);
-    /// Potential energy, for conservative effects; `None` for active forces.
-    fn energy(&self, positions: &[Vec2]) -> Option<f64>;
-    /// Upper bound on the largest eigenvalue of `−∂F/∂x` (energy/length²). The explicit
-    /// Euler step is stable for `dt < 2γ/λ_max`; summing the bounds of all effects bounds the
-    /// total (Weyl's inequality), which is how the integrator picks `dt`.
-    fn stiffness(&self) -> f64;
-}
+pub use effect::Effect;
+pub use geometry::{tangents, unit_bonds};
+pub use wca::Wca;
 
 /// Largest load a single contact may have to carry: the whole chain's propulsion, `N·F_a`
 /// (the head transmits all of it to the trap), with at least one `F_a`'s worth so a passive
@@ -76,106 +67,6 @@ pub fn build(scene: &Scene) -> Vec<Box<dyn Effect>> {
         )));
     }
     list
-}
-
-/// Weeks–Chandler–Andersen repulsion (Weeks, Chandler & Andersen, J. Chem. Phys. 54, 5237
-/// (1971)): the Lennard-Jones potential cut at its minimum `r_c = 2^{1/6}σ` and shifted by ε,
-/// `U(r) = 4ε[(σ/r)¹² − (σ/r)⁶] + ε` for `r < r_c`, 0 beyond.
-#[derive(Debug, Clone, Copy)]
-pub struct Wca {
-    pub epsilon: f64,
-    pub sigma: f64,
-    /// `r_c²`, kept so the hot loop does not recompute `2^{1/3}σ²`.
-    cutoff2: f64,
-}
-
-impl Wca {
-    pub fn new(epsilon: f64, sigma: f64) -> Self {
-        Self {
-            epsilon,
-            sigma,
-            cutoff2: 2f64.powf(1.0 / 3.0) * sigma * sigma,
-        }
-    }
-    pub fn cutoff(&self) -> f64 {
-        self.cutoff2.sqrt()
-    }
-    pub fn cutoff2(&self) -> f64 {
-        self.cutoff2
-    }
-    /// Potential energy at distance `r` (0 beyond the cutoff).
-    pub fn energy(&self, r: f64) -> f64 {
-        if r >= self.cutoff() {
-            return 0.0;
-        }
-        let s6 = (self.sigma / r).powi(6);
-        4.0 * self.epsilon * (s6 * s6 - s6) + self.epsilon
-    }
-    /// Magnitude of the repulsive force `−dU/dr` divided by `r` (so `F_vec = this × r_vec`),
-    /// 0 beyond the cutoff. Taking `r²` avoids a square root in the hot loop.
-    #[inline]
-    pub fn force_over_r(&self, r2: f64) -> f64 {
-        if r2 >= self.cutoff2 {
-            return 0.0;
-        }
-        let s2 = self.sigma * self.sigma / r2;
-        let s6 = s2 * s2 * s2;
-        24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2
-    }
-    /// `|dF/dr|` at distance `r`: the contact stiffness.
-    pub fn stiffness_at(&self, r: f64) -> f64 {
-        let s = self.sigma / r;
-        24.0 * self.epsilon / (self.sigma * self.sigma) * (26.0 * s.powi(14) - 7.0 * s.powi(8))
-    }
-    /// Contact stiffness when the contact carries force `load`: the distance where
-    /// `F(r) = load` is found by bisection (F is monotone on (0, r_c)), and the stiffness there
-    /// is returned; never less than the stiffness at the cutoff.
-    pub fn stiffness_under_load(&self, load: f64) -> f64 {
-        let rc = self.cutoff();
-        let force = |r: f64| self.force_over_r(r * r) * r;
-        let (mut lo, mut hi) = (0.05 * self.sigma, rc);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if force(mid) > load {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        self.stiffness_at(lo).max(self.stiffness_at(rc))
-    }
-}
-
-/// Unit bond vectors pointing towards the head: `u[k] = (x_k − x_{k+1})/|x_k − x_{k+1}|`.
-pub fn unit_bonds(positions: &[Vec2], out: &mut Vec<Vec2>) {
-    out.clear();
-    out.extend(positions.windows(2).map(|w| {
-        let b = w[0] - w[1];
-        let n = b.norm();
-        // Coincident beads have no direction; zero keeps the state finite.
-        if n > 0.0 { b / n } else { Vec2::zeros() }
-    }));
-}
-
-/// Local tangent of each bead: the normalized mean of its two bond directions (end beads their
-/// one bond), pointing towards the head (figure S6 caption). A fully folded pair of bonds has
-/// no mean direction; then the bond towards the head is used.
-pub fn tangents(unit_bonds: &[Vec2], out: &mut [Vec2]) {
-    let m = unit_bonds.len();
-    if m == 0 {
-        return;
-    }
-    out[0] = unit_bonds[0];
-    out[m] = unit_bonds[m - 1];
-    for i in 1..m {
-        let s = unit_bonds[i - 1] + unit_bonds[i];
-        let n = s.norm();
-        out[i] = if n > 1.0e-12 {
-            s / n
-        } else {
-            unit_bonds[i - 1]
-        };
-    }
 }
 
 #[cfg(test)]

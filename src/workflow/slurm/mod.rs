@@ -4,7 +4,8 @@
 //! Jobs are chained with `--dependency=afterok:…` and `--kill-on-invalid-dep=yes`, so Slurm
 //! itself cancels the descendants of a failed job. The coordinator polls with backoff and, when
 //! a job has ended, trusts only the cache: the entry must exist under the expected key and pass
-//! its checksums. Ctrl-C (or SIGTERM) cancels every job this run submitted.
+//! its checksums. An interrupt (the caller's Ctrl-C handler sets a flag) cancels every job this
+//! run submitted.
 
 mod commands;
 
@@ -14,18 +15,15 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use super::Engine;
 use super::artifact::Artifact;
+use super::engine::Engine;
+use super::executor::Execution;
 use super::executor::Executor;
 use super::plan::PlanRow;
 use super::record::{Outcome, StepRecord};
-use super::scheduler::Execution;
-use crate::cli::Common;
 use crate::error::{Error, Result};
 
 pub use commands::shell_quote;
-
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// Submit steps to Slurm.
 pub struct Slurm {
@@ -35,6 +33,8 @@ pub struct Slurm {
     args: Vec<String>,
     /// Working directory of the jobs.
     chdir: PathBuf,
+    /// Set by the caller's Ctrl-C / SIGTERM handler.
+    interrupted: Arc<AtomicBool>,
 }
 
 /// One submission: a job, or a job array over a fanned-out step's instances.
@@ -47,25 +47,21 @@ struct Submission {
 }
 
 impl Slurm {
-    /// Re-invoke this binary with the same workflow, cache and `--set` overrides.
-    pub fn for_invocation(common: &Common) -> Result<Slurm> {
-        let exe = std::env::current_exe()
-            .map_err(|e| Error::failed(format!("cannot find own binary: {e}")))?;
-        let abs = |p: &std::path::Path| {
-            std::path::absolute(p).map_err(|e| Error::input(format!("{}: {e}", p.display())))
-        };
-        let workflow = abs(&common.workflow)?;
-        let mut args = vec!["--workflow".to_string(), workflow.display().to_string()];
-        if let Some(c) = &common.cache_dir {
-            args.extend(["--cache-dir".to_string(), abs(c)?.display().to_string()]);
+    /// Jobs run `exe run-step ARGS… INSTANCE…` in `chdir`; `args` carry the workflow, cache and
+    /// `--set` overrides of the coordinating run (absolute paths: jobs may start elsewhere).
+    /// Setting `interrupted` (the caller's signal handler does) cancels every submitted job.
+    pub fn new(
+        exe: PathBuf,
+        args: Vec<String>,
+        chdir: PathBuf,
+        interrupted: Arc<AtomicBool>,
+    ) -> Slurm {
+        Slurm {
+            exe,
+            args,
+            chdir,
+            interrupted,
         }
-        for s in &common.sets {
-            args.extend(["--set".to_string(), s.clone()]);
-        }
-        let chdir = std::env::current_dir().map_err(|e| Error::failed(e.to_string()))?;
-        // A second Ctrl-C still kills us the default way only after cleanup, which is the point.
-        let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
-        Ok(Slurm { exe, args, chdir })
     }
 
     fn submit(
@@ -152,20 +148,17 @@ impl Submission {
     }
 }
 
-impl Executor for Slurm {
-    fn execute(
-        &self,
-        engine: &Engine,
-        rows: &[PlanRow],
-        to_run: &BTreeSet<usize>,
-        mut available: BTreeMap<usize, Arc<Artifact>>,
-        _jobs: usize,
-    ) -> Execution {
-        let key_of: BTreeMap<usize, &str> =
-            rows.iter().map(|r| (r.index, r.key.as_str())).collect();
-        let mut records = Vec::new();
-        let mut errors = Vec::new();
-        // Group by step (a fan-out becomes one array), submit in dependency order.
+/// The jobs of one run: submissions, and which job computes each instance.
+struct Submitted {
+    subs: Vec<Submission>,
+    job_of: BTreeMap<usize, String>,
+}
+
+impl Slurm {
+    /// Submit `to_run` grouped by step (a fan-out becomes one array), in dependency order, each
+    /// job depending on the jobs of its inputs. On a failed submission, cancels what was
+    /// submitted.
+    fn submit_all(&self, engine: &Engine, to_run: &BTreeSet<usize>) -> Result<Submitted> {
         let mut groups: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
         for &i in to_run {
             groups
@@ -173,8 +166,10 @@ impl Executor for Slurm {
                 .or_default()
                 .push(i);
         }
-        let mut job_of: BTreeMap<usize, String> = BTreeMap::new();
-        let mut subs: Vec<Submission> = Vec::new();
+        let mut done = Submitted {
+            subs: Vec::new(),
+            job_of: BTreeMap::new(),
+        };
         let mut pending: Vec<(usize, Vec<usize>)> = groups.into_iter().collect();
         while !pending.is_empty() {
             let before = pending.len();
@@ -185,50 +180,50 @@ impl Executor for Slurm {
                     .flat_map(|&i| engine.graph.instances[i].needs.iter().copied())
                     .filter(|n| to_run.contains(n))
                     .collect();
-                if !needs.iter().all(|n| job_of.contains_key(n)) {
+                if !needs.iter().all(|n| done.job_of.contains_key(n)) {
                     rest.push((step, insts));
                     continue;
                 }
                 let deps: Vec<String> = needs
                     .iter()
-                    .map(|n| job_of[n].clone())
+                    .map(|n| done.job_of[n].clone())
                     .collect::<BTreeSet<_>>()
                     .into_iter()
                     .collect();
                 match self.submit(engine, step, &insts, &deps) {
                     Ok(sub) => {
                         for &i in &insts {
-                            job_of.insert(i, sub.job_id.clone());
+                            done.job_of.insert(i, sub.job_id.clone());
                         }
-                        subs.push(sub);
+                        done.subs.push(sub);
                     }
                     Err(e) => {
-                        commands::scancel(
-                            &subs.iter().map(|s| s.job_id.clone()).collect::<Vec<_>>(),
-                        );
-                        errors
-                            .push(e.context(format!("submitting {}", engine.spec.steps[step].id)));
-                        return Execution {
-                            artifacts: available,
-                            records,
-                            errors,
-                        };
+                        commands::scancel(&done.job_ids());
+                        return Err(e.context(format!("submitting {}", engine.spec.steps[step].id)));
                     }
                 }
             }
             if rest.len() == before {
-                errors.push(Error::failed(
+                commands::scancel(&done.job_ids());
+                return Err(Error::failed(
                     "internal: unsubmittable steps (dependency order)",
                 ));
-                return Execution {
-                    artifacts: available,
-                    records,
-                    errors,
-                };
             }
             pending = rest;
         }
-        // Poll until every task has ended.
+        Ok(done)
+    }
+
+    /// Poll with backoff until every task has ended (or the run is interrupted), settling each
+    /// ended task against the cache.
+    fn poll(
+        &self,
+        engine: &Engine,
+        key_of: &BTreeMap<usize, &str>,
+        submitted: &Submitted,
+        exec: &mut Execution,
+    ) {
+        let subs = &submitted.subs;
         let mut open: BTreeMap<String, (usize, usize)> = BTreeMap::new(); // task id → (sub, k)
         for (si, s) in subs.iter().enumerate() {
             for k in 0..s.instances.len() {
@@ -238,10 +233,10 @@ impl Executor for Slurm {
         let started = Instant::now();
         let mut delay = Duration::from_millis(200);
         while !open.is_empty() {
-            if INTERRUPTED.load(Ordering::SeqCst) {
-                let ids: Vec<String> = subs.iter().map(|s| s.job_id.clone()).collect();
+            if self.interrupted.load(Ordering::SeqCst) {
+                let ids = submitted.job_ids();
                 commands::scancel(&ids);
-                errors.push(Error::failed(format!(
+                exec.errors.push(Error::failed(format!(
                     "interrupted: cancelled Slurm jobs {}",
                     ids.join(", ")
                 )));
@@ -249,8 +244,7 @@ impl Executor for Slurm {
             }
             std::thread::sleep(delay);
             delay = (delay.mul_f64(1.5)).min(Duration::from_secs(3));
-            let job_ids: Vec<String> = subs.iter().map(|s| s.job_id.clone()).collect();
-            let Ok(active) = commands::squeue_active(&job_ids) else {
+            let Ok(active) = commands::squeue_active(&submitted.job_ids()) else {
                 continue;
             };
             let active: BTreeSet<String> = active.into_iter().collect();
@@ -271,59 +265,100 @@ impl Executor for Slurm {
                 let Some((si, k)) = open.remove(&task) else {
                     continue;
                 };
-                let sub = &subs[si];
-                let i = sub.instances[k];
-                let inst = &engine.graph.instances[i];
-                let state = commands::job_state(&task).unwrap_or_else(|| "UNKNOWN".into());
-                let key = key_of.get(&i).copied().unwrap_or("");
                 let wall_s = started.elapsed().as_secs_f64();
-                let verified = engine.cache.load(key);
-                let record = |outcome, error| StepRecord {
-                    id: inst.id.clone(),
-                    kind: engine.spec.steps[inst.step].kind.clone(),
-                    outcome,
-                    key: key.to_string(),
-                    wall_s,
-                    peak_bytes: 0,
-                    error,
-                };
-                match (state.as_str(), verified) {
-                    ("COMPLETED", Ok(a)) => {
-                        available.insert(i, Arc::new(a));
-                        records.push(record(Outcome::Ran, None));
-                    }
-                    ("COMPLETED", Err(_)) => {
-                        let e = Error::failed(format!(
-                            "step {}: Slurm job {task} completed but left no verified cache entry",
-                            inst.id
-                        ));
-                        records.push(record(Outcome::Failed, Some(e.message.clone())));
-                        errors.push(e);
-                    }
-                    (_, _) if state == "CANCELLED" && !errors.is_empty() => {
-                        // cancelled by Slurm because an upstream job failed
-                        records.push(record(
-                            Outcome::Skipped,
-                            Some("not run: an upstream job failed".into()),
-                        ));
-                    }
-                    (state, _) => {
-                        let e = Error::failed(format!(
-                            "step {}: Slurm job {task} ended {state}; stderr: {}",
-                            inst.id,
-                            sub.stderr_tail(engine, k)
-                        ));
-                        records.push(record(Outcome::Failed, Some(e.message.clone())));
-                        errors.push(e);
-                    }
-                }
+                settle(engine, key_of, &subs[si], k, &task, wall_s, exec);
             }
         }
-        records.sort_by(|a, b| a.id.cmp(&b.id));
-        Execution {
-            artifacts: available,
-            records,
-            errors,
+    }
+}
+
+impl Submitted {
+    fn job_ids(&self) -> Vec<String> {
+        self.subs.iter().map(|s| s.job_id.clone()).collect()
+    }
+}
+
+/// Record one ended task: ran if Slurm says COMPLETED *and* the cache holds a verified entry
+/// under the expected key; skipped if Slurm cancelled it after an upstream failure; otherwise
+/// failed, with the tail of its stderr.
+fn settle(
+    engine: &Engine,
+    key_of: &BTreeMap<usize, &str>,
+    sub: &Submission,
+    k: usize,
+    task: &str,
+    wall_s: f64,
+    exec: &mut Execution,
+) {
+    let i = sub.instances[k];
+    let inst = &engine.graph.instances[i];
+    let state = commands::job_state(task).unwrap_or_else(|| "UNKNOWN".into());
+    let key = key_of.get(&i).copied().unwrap_or("");
+    let verified = engine.cache.load(key);
+    let record = |outcome, error| StepRecord {
+        id: inst.id.clone(),
+        kind: engine.spec.steps[inst.step].kind.clone(),
+        outcome,
+        key: key.to_string(),
+        wall_s,
+        peak_bytes: 0,
+        error,
+    };
+    match (state.as_str(), verified) {
+        ("COMPLETED", Ok(a)) => {
+            exec.artifacts.insert(i, Arc::new(a));
+            exec.records.push(record(Outcome::Ran, None));
         }
+        ("COMPLETED", Err(_)) => {
+            let e = Error::failed(format!(
+                "step {}: Slurm job {task} completed but left no verified cache entry",
+                inst.id
+            ));
+            exec.records
+                .push(record(Outcome::Failed, Some(e.message.clone())));
+            exec.errors.push(e);
+        }
+        (_, _) if state == "CANCELLED" && !exec.errors.is_empty() => {
+            // cancelled by Slurm because an upstream job failed
+            exec.records.push(record(
+                Outcome::Skipped,
+                Some("not run: an upstream job failed".into()),
+            ));
+        }
+        (state, _) => {
+            let e = Error::failed(format!(
+                "step {}: Slurm job {task} ended {state}; stderr: {}",
+                inst.id,
+                sub.stderr_tail(engine, k)
+            ));
+            exec.records
+                .push(record(Outcome::Failed, Some(e.message.clone())));
+            exec.errors.push(e);
+        }
+    }
+}
+
+impl Executor for Slurm {
+    fn execute(
+        &self,
+        engine: &Engine,
+        rows: &[PlanRow],
+        to_run: &BTreeSet<usize>,
+        available: BTreeMap<usize, Arc<Artifact>>,
+        _jobs: usize,
+    ) -> Execution {
+        let key_of: BTreeMap<usize, &str> =
+            rows.iter().map(|r| (r.index, r.key.as_str())).collect();
+        let mut exec = Execution {
+            artifacts: available,
+            records: Vec::new(),
+            errors: Vec::new(),
+        };
+        match self.submit_all(engine, to_run) {
+            Ok(submitted) => self.poll(engine, &key_of, &submitted, &mut exec),
+            Err(e) => exec.errors.push(e),
+        }
+        exec.records.sort_by(|a, b| a.id.cmp(&b.id));
+        exec
     }
 }

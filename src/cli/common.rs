@@ -1,0 +1,25 @@
+//! The options every graph-building command shares.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+/// Options shared by the commands that build the workflow graph.
+#[derive(Debug, Args, Clone)]
+pub struct Common {
+    /// The workflow file; its folder is the project root (data/, reports/, .buckle/).
+    #[arg(long, default_value = "workflow.yaml", global = true)]
+    pub workflow: PathBuf,
+    /// Cache directory (default: <root>/.buckle/cache).
+    #[arg(long, global = true)]
+    pub cache_dir: Option<PathBuf>,
+    /// Override a parameter: STEP.PARAM=VALUE (VALUE read as YAML). Repeatable.
+    #[arg(long = "set", value_name = "STEP.PARAM=VALUE", global = true)]
+    pub sets: Vec<String>,
+    /// Recompute a step (or instance) even if cached. Repeatable.
+    #[arg(long = "force", value_name = "STEP", global = true)]
+    pub forces: Vec<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    pub jobs: Option<usize>,
+}

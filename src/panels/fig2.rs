@@ -1,0 +1,144 @@
+//! Figure 2: a representative force–deflection measurement with its fit (2a) and the box plot
+//! of bending moduli per species with the p-value (2b).
+
+use super::panel::{PanelOutput, PanelParams, fig, line_of, output, species, unknown};
+use crate::analysis::bending::ForceCurve;
+use crate::error::Result;
+use crate::figures::charts::{
+    Axis, BoxGroup, BoxPlot, BoxStats, FitSeries, ScatterFit, Series, box_plot, p_value_label,
+    scatter_with_fit,
+};
+use crate::figures::style::Size;
+use crate::steps::bending::{BendingModuli, Comparison};
+use crate::workflow::{StepContext, StepKind, StepOutput};
+
+pub struct Fig2Panel;
+
+impl StepKind for Fig2Panel {
+    type Params = PanelParams;
+    type Output = PanelOutput;
+    const NAME: &'static str = "fig2_panel";
+    const VERSION: u32 = 6;
+
+    fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+        match p.panel.as_str() {
+            "2a" => fig2a(p, ctx),
+            "2b" => fig2b(p, ctx),
+            _ => Err(unknown(p, Self::NAME)),
+        }
+    }
+}
+
+/// A force curve as a scatter series with its fitted line.
+pub fn curve_series(c: &ForceCurve, label: String, colour: plotters::style::RGBColor) -> FitSeries {
+    FitSeries {
+        series: Series {
+            label,
+            colour,
+            points: c
+                .deflection_um
+                .iter()
+                .zip(&c.force_nN)
+                .map(|(&d, &f)| (d, f))
+                .collect(),
+        },
+        fit: Some(line_of(&c.fit_line)),
+    }
+}
+
+fn fig2a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let sp = species(ctx, p.one_species()?)?;
+    let b = ctx.input::<BendingModuli>(&format!("bending/{}", sp.id))?;
+    let c = &b.figures.fig2a;
+    let fit = line_of(&c.fit_line);
+    let spec = ScatterFit {
+        size: Size::PANEL,
+        x: Axis::new("Filament deflection d", "µm"),
+        y: Axis::new("Force F", "nN"),
+        series: vec![curve_series(
+            c,
+            format!("{} ({})", sp.short, c.filament),
+            sp.colour,
+        )],
+        note: Some(format!(
+            "slope {:.3} nN/µm, B = {:.2}×10⁻¹⁶ J m",
+            fit.slope,
+            c.bending_modulus_Jm / 1e-16
+        )),
+    };
+    output(
+        p,
+        "fig2",
+        format!(
+            "Representative force–deflection measurement for {} (filament {}, {} µm/s), with \
+             the linear fit whose slope gives B. The paper's inset micrographs are not \
+             reproduced.",
+            sp.short, c.filament, c.speed_um_s
+        ),
+        scatter_with_fit(&spec).map_err(fig)?,
+    )
+}
+
+/// Whiskers: the last value within one inter-quartile distance of the box (Fig. 2b caption).
+fn tukey(points: &[f64], q1: f64, median: f64, q3: f64) -> BoxStats {
+    let iqr = q3 - q1;
+    let lo = points
+        .iter()
+        .copied()
+        .filter(|&v| v >= q1 - iqr && v <= q1)
+        .fold(q1, f64::min);
+    let hi = points
+        .iter()
+        .copied()
+        .filter(|&v| v <= q3 + iqr && v >= q3)
+        .fold(q3, f64::max);
+    BoxStats {
+        whisker_low: lo,
+        q1,
+        median,
+        q3,
+        whisker_high: hi,
+    }
+}
+
+fn fig2b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let all = ctx.inputs::<BendingModuli>("bending")?;
+    let cmp = ctx.input::<Comparison>("bending_comparison")?;
+    let mut groups = Vec::new();
+    let mut n = 0;
+    for (id, b) in &all {
+        let sp = species(ctx, id)?;
+        let s = b.bending.bending_modulus_Jm;
+        let pts: Vec<f64> = b
+            .bending
+            .filament_moduli_Jm()
+            .iter()
+            .map(|v| v / 1e-16)
+            .collect();
+        n += pts.len();
+        groups.push(BoxGroup {
+            label: sp.short.clone(),
+            colour: sp.colour,
+            stats: tukey(&pts, s.q1 / 1e-16, s.median / 1e-16, s.q3 / 1e-16),
+            points: pts,
+        });
+    }
+    let spec = BoxPlot {
+        size: Size::PANEL,
+        y: Axis::new("Bending modulus B", "10⁻¹⁶ J m"),
+        groups,
+        annotation: Some(p_value_label(cmp.p_value).map_err(fig)?),
+    };
+    output(
+        p,
+        "fig2",
+        format!(
+            "Box plot of the bending moduli of N = {n} individual filaments (points; each the \
+             median of its 2–10 measurements). Box limits: first and third quartile; whiskers: \
+             the last measurement within one inter-quartile distance of the box. p-value: {} \
+             (paper: 6.87×10⁻³).",
+            cmp.test
+        ),
+        box_plot(&spec).map_err(fig)?,
+    )
+}

@@ -1,0 +1,269 @@
+//! Figure 3: self-buckling statistics. 3a synthetic snapshots (Kirchhoff simulation), 3b/3c
+//! buckling frequency with the logistic regression, 3d the quantiles of the critical length
+//! distribution, 3e/3f v₀ vs L with Lc(v₀), 3g Lc(v₀) bands with the one-regressor result.
+
+use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::sim;
+use crate::dataset::load::BUCKLING_FILE;
+use crate::error::{Error, Result};
+use crate::figures::charts::{
+    Axis, Band, BandLines, BoxGroup, BoxPlot, BoxStats, BrokenAxis, ErrorPoint, FrequencyBars,
+    FrequencyBin, TwoClassScatter, band_lines, box_plot, frequency_bars, two_class_scatter,
+};
+use crate::figures::micrograph::micrograph_grid;
+use crate::figures::style::Size;
+use crate::steps::buckling::{BucklingLogistic, VelocityLogistic};
+use crate::steps::kirchhoff::KirchhoffSweep;
+use crate::steps::theory::CriticalActivity;
+use crate::workflow::{StepContext, StepKind, StepOutput};
+
+pub struct Fig3Panel;
+
+impl StepKind for Fig3Panel {
+    type Params = PanelParams;
+    type Output = PanelOutput;
+    const NAME: &'static str = "fig3_panel";
+    const VERSION: u32 = 6;
+
+    fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
+        match p.panel.as_str() {
+            "3e" | "3f" => p
+                .species
+                .iter()
+                .map(|s| format!("{s}/{BUCKLING_FILE}"))
+                .collect(),
+            _ => vec![],
+        }
+    }
+
+    fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+        match p.panel.as_str() {
+            "3a" => fig3a(p, ctx),
+            "3b" | "3c" => bars(p, ctx),
+            "3d" => fig3d(p, ctx),
+            "3e" | "3f" => scatter(p, ctx),
+            "3g" => fig3g(p, ctx),
+            _ => Err(unknown(p, Self::NAME)),
+        }
+    }
+}
+
+fn fig3a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let sp = species(ctx, p.one_species()?)?;
+    let lib = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+    let gc = ctx
+        .input::<CriticalActivity>("critical_gamma")?
+        .critical_gamma;
+    let fit = ctx
+        .input::<BucklingLogistic>(&format!("logistic/{}", sp.id))?
+        .analysis
+        .fit;
+    let lc = fit.critical_length_um.median;
+    let v0 = fit.mean_velocity_um_s;
+    let size = Size {
+        width_px: 200,
+        height_px: 160,
+    };
+    let fr = [0.0, 20.0, 40.0];
+    let mut frames = sim::collision_frames(&lib, gc, lc, 0.75 * lc, v0, size, &fr, 10.0)?;
+    frames.extend(sim::collision_frames(
+        &lib,
+        gc,
+        lc,
+        1.6 * lc,
+        v0,
+        size,
+        &fr,
+        10.0,
+    )?);
+    output(
+        p,
+        "fig3",
+        format!(
+            "Snapshots of {} before and after hitting the obstacle at t = 0. Top: short \
+             filament, L = 0.75·Lc = {:.0} µm (stays straight); bottom: long filament, \
+             L = 1.6·Lc = {:.0} µm (buckles; frames when the head has turned by 20° and 40°). Synthetic micrographs rendered from the Kirchhoff \
+             simulation (Γ = (L/Lc)³·Γc, times at v₀ = {:.2} µm/s), not photographs.",
+            sp.short,
+            0.75 * lc,
+            1.6 * lc,
+            v0
+        ),
+        micrograph_grid(&frames, 4).map_err(fig)?,
+    )
+}
+
+/// The axis break at 2·Lc when the data reach beyond it.
+fn break_at(lc: f64, max_l: f64) -> Option<BrokenAxis> {
+    (max_l > 2.0 * lc * 1.05).then(|| BrokenAxis::at(0.0, 2.0 * lc, max_l))
+}
+
+fn bars(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let sp = species(ctx, p.one_species()?)?;
+    let a = ctx
+        .input::<BucklingLogistic>(&format!("logistic/{}", sp.id))?
+        .analysis;
+    let s = a.fit.critical_length_um;
+    let bins: Vec<FrequencyBin> = a
+        .frequencies
+        .iter()
+        .filter_map(|b| {
+            b.frequency.map(|f| FrequencyBin {
+                from: b.low_um,
+                to: b.high_um,
+                frequency: f,
+                count: b.n_events,
+            })
+        })
+        .collect();
+    let max_l = a.frequencies.iter().map(|b| b.high_um).fold(0.0, f64::max);
+    let spec = FrequencyBars {
+        size: Size::WIDE,
+        x: Axis::new("Filament length L", "µm"),
+        y: Axis::dimensionless("Buckling frequency"),
+        colour: sp.colour,
+        bins,
+        curve: a.curve.clone(),
+        broken: break_at(s.median, max_l),
+        note: Some(format!(
+            "N = {} events; Lc = {:.0} µm, ΔLc = {:.0} µm",
+            s.n_events, s.median, s.width
+        )),
+    };
+    output(
+        p,
+        "fig3",
+        format!(
+            "Buckling frequency vs filament length for {} (in total N = {} events), with the \
+             logistic regression p(L) (dashed), weights 1/N per filament. The axis is broken at \
+             L = 2·Lc to emphasise the critical region.",
+            sp.short, s.n_events
+        ),
+        frequency_bars(&spec).map_err(fig)?,
+    )
+}
+
+fn fig3d(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let mut groups = Vec::new();
+    for (id, o) in ctx.inputs::<BucklingLogistic>("logistic")? {
+        let sp = species(ctx, &id)?;
+        let s = o.analysis.fit.critical_length_um;
+        groups.push(BoxGroup {
+            label: sp.short,
+            colour: sp.colour,
+            stats: BoxStats {
+                whisker_low: s.q05,
+                q1: s.q25,
+                median: s.median,
+                q3: s.q75,
+                whisker_high: s.q95,
+            },
+            points: vec![],
+        });
+    }
+    let spec = BoxPlot {
+        size: Size::PANEL,
+        y: Axis::new("Critical length Lc", "µm"),
+        groups,
+        annotation: None,
+    };
+    output(
+        p,
+        "fig3",
+        "Quantiles of the critical length distribution from the logistic regression p(L). \
+         Box limits: first and third quartile; whiskers: 5th and 95th percentile.",
+        box_plot(&spec).map_err(fig)?,
+    )
+}
+
+fn scatter(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let sp = species(ctx, p.one_species()?)?;
+    let rel = format!("{}/{BUCKLING_FILE}", sp.id);
+    ctx.data_path(&rel)?;
+    let rows = &crate::steps::dataset(ctx)?
+        .species(&sp.id)
+        .ok_or_else(|| Error::input(format!("species '{}' has no data", sp.id)))?
+        .buckling;
+    let v = ctx.input::<VelocityLogistic>(&format!("velocity_logistic/{}", sp.id))?;
+    let (mut dark, mut light) = (Vec::new(), Vec::new());
+    for r in rows {
+        let pt = (r.length_um, r.velocity_um_s);
+        if r.buckled {
+            dark.push(pt)
+        } else {
+            light.push(pt)
+        }
+    }
+    let max_l = rows.iter().map(|r| r.length_um).fold(0.0, f64::max);
+    let lc = v.fit.critical_length_at_mean_velocity_um;
+    let spec = TwoClassScatter {
+        size: Size::WIDE,
+        x: Axis::new("Filament length L", "µm"),
+        y: Axis::new("Velocity v₀", "µm/s"),
+        colour: sp.colour,
+        dark,
+        dark_label: "buckled".into(),
+        light,
+        light_label: "not buckled".into(),
+        median_line: v
+            .band
+            .iter()
+            .map(|b| (b.median_um, b.velocity_um_s))
+            .collect(),
+        broken: break_at(lc, max_l),
+    };
+    output(
+        p,
+        "fig3",
+        format!(
+            "Velocity v₀ immediately before hitting the obstacle vs filament length L for {}, \
+             buckling (dark) and non-buckling (light). Black line: the velocity-dependent median \
+             critical length Lc(v₀) = (η v₀/(Γc B))^(−1/3) from the logistic regression with L \
+             and v₀ as regressors (η = {:.2} nN s/µm²). Axis broken at L = 2·Lc.",
+            sp.short, v.fit.friction_nNs_per_um2.median
+        ),
+        two_class_scatter(&spec).map_err(fig)?,
+    )
+}
+
+fn fig3g(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
+    let one = ctx.inputs::<BucklingLogistic>("logistic")?;
+    let mut bands = Vec::new();
+    let mut points = Vec::new();
+    for (id, v) in ctx.inputs::<VelocityLogistic>("velocity_logistic")? {
+        let sp = species(ctx, &id)?;
+        bands.push(Band {
+            label: sp.short.clone(),
+            colour: sp.colour,
+            x: v.band.iter().map(|b| b.velocity_um_s).collect(),
+            median: v.band.iter().map(|b| b.median_um).collect(),
+            q25: v.band.iter().map(|b| b.q25_um).collect(),
+            q75: v.band.iter().map(|b| b.q75_um).collect(),
+        });
+        if let Some((_, o)) = one.iter().find(|(s, _)| *s == id) {
+            let s = o.analysis.fit.critical_length_um;
+            points.push(ErrorPoint {
+                colour: sp.colour,
+                x: v.fit.mean_velocity_um_s,
+                y: s.median,
+                y_low: s.q25,
+                y_high: s.q75,
+            });
+        }
+    }
+    let spec = BandLines {
+        size: Size::PANEL,
+        x: Axis::new("Velocity v₀", "µm/s"),
+        y: Axis::new("Critical length Lc", "µm"),
+        bands,
+        points,
+    };
+    output(
+        p,
+        "fig3",
+        "Lc(v₀) (lines) and inter-quartile region (shaded) from the two-regressor logistic \
+         regression, together with the simple logistic regression of 3d located at the mean \
+         velocity of the population (symbols and error bars: median and quartiles).",
+        band_lines(&spec).map_err(fig)?,
+    )
+}

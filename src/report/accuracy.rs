@@ -1,0 +1,285 @@
+//! "Accuracy costs time": error against a converged reference versus wall time for each solver
+//! (Kirchhoff method of lines, critical-root finder, hypergeometric series, bead chain), the
+//! workflow's default setting marked. Errors of exactly zero (agreement with the reference to
+//! the last bit) are drawn at 10⁻¹⁶, machine precision, since a log axis has no zero.
+
+use crate::error::{Error, Result};
+use crate::figures::charts::{AccuracyCurve, Axis, ErrorVsTime, error_vs_time};
+use crate::figures::style::{self, Size};
+use crate::report::html::Panel;
+use crate::simulate::accuracy::{AccuracyTable, Knob};
+use crate::steps::kirchhoff::TheoryAccuracy;
+use crate::steps::profile_fits::ProfileAccuracy;
+use crate::workflow::RunView;
+
+const FLOOR: f64 = 1e-16;
+
+fn point(t: f64, e: f64) -> Option<(f64, f64)> {
+    let e = e.abs().max(FLOOR);
+    (t.is_finite() && t > 0.0 && e.is_finite()).then_some((t, e))
+}
+
+/// A curve from `(wall, error, is_default)` settings; `None` if no usable point.
+fn curve(label: String, colour: usize, pts: Vec<(f64, f64, bool)>) -> Option<AccuracyCurve> {
+    let mut points = Vec::new();
+    let mut default_index = None;
+    for (t, e, d) in pts {
+        if let Some(p) = point(t, e) {
+            if d {
+                default_index = Some(points.len());
+            }
+            points.push(p);
+        }
+    }
+    if points.is_empty() {
+        return None;
+    }
+    Some(AccuracyCurve {
+        label,
+        colour: style::categorical(colour),
+        default_index: default_index.unwrap_or(points.len() - 1),
+        points,
+    })
+}
+
+fn panel(
+    view: &RunView,
+    id: &str,
+    step: &str,
+    title: &str,
+    caption: String,
+    y: &str,
+    curves: Vec<AccuracyCurve>,
+) -> Result<Option<Panel>> {
+    if curves.is_empty() {
+        return Ok(None);
+    }
+    let svg = error_vs_time(&ErrorVsTime {
+        size: Size::PANEL,
+        x: Axis::new("Wall time", "s"),
+        y: Axis::dimensionless(y),
+        curves,
+    })
+    .map_err(|e| Error::failed(format!("accuracy panel {id}: {e}")))?;
+    Ok(Some(Panel {
+        id: id.into(),
+        title: title.into(),
+        caption,
+        svg,
+        provenance: super::provenance::of(view.engine, view.outcome, step),
+    }))
+}
+
+/// The accuracy panels of the steps this run has.
+pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
+    let mut out = Vec::new();
+    if let Some(a) = view.outcome.artifacts.get("kirchhoff_accuracy") {
+        let acc: TheoryAccuracy = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("kirchhoff_accuracy record: {e}")))?;
+        out.extend(theory_panels(view, &acc)?);
+    }
+    if let Some(a) = view.outcome.artifacts.get("profile_fit_accuracy") {
+        let t: ProfileAccuracy = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("profile_fit_accuracy record: {e}")))?;
+        out.extend(profile_fit_panel(view, &t)?);
+    }
+    if let Some(a) = view.outcome.artifacts.get("bead_chain_accuracy") {
+        let t: AccuracyTable = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("bead_chain_accuracy record: {e}")))?;
+        out.extend(bead_chain_panel(view, &t)?);
+    }
+    Ok(out)
+}
+
+/// Method of lines (over n and tolerance), the Γc root finder and the hypergeometric series.
+fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
+    let mut out = Vec::new();
+    let d = &acc.default_options;
+    let mut gammas: Vec<f64> = acc.method_of_lines.iter().map(|r| r.gamma).collect();
+    gammas.dedup();
+    let mut curves = Vec::new();
+    for (gi, g) in gammas.iter().enumerate() {
+        let rows = acc.method_of_lines.iter().filter(|r| r.gamma == *g);
+        let by_n = rows
+            .clone()
+            .filter(|r| r.rtol == d.rtol)
+            .map(|r| (r.wall_time_s, r.final_profile_error, r.n == d.n))
+            .collect();
+        let by_tol = rows
+            .filter(|r| r.n == d.n)
+            .map(|r| (r.wall_time_s, r.final_profile_error, r.rtol == d.rtol))
+            .collect();
+        curves.extend(curve(
+            format!("Γ = {g}: n varies, rtol = {}", d.rtol),
+            2 * gi,
+            by_n,
+        ));
+        curves.extend(curve(
+            format!("Γ = {g}: rtol varies, n = {}", d.n),
+            2 * gi + 1,
+            by_tol,
+        ));
+    }
+    out.extend(panel(
+        view,
+        "acc-kirchhoff",
+        "kirchhoff_accuracy",
+        "Kirchhoff method of lines",
+        format!(
+            "Maximum error of the tangent angle φ(s) at a head angle of 90° against a \
+             reference run (n = 256, rtol = 10⁻⁶), vs wall time, varying the number of \
+             segments n and the ROS2 tolerance; ringed: the default n = {}, rtol = {}.",
+            d.n, d.rtol
+        ),
+        "Profile error max|Δφ| (rad)",
+        curves,
+    )?);
+    let roots = curve(
+        "bracketing root finder".into(),
+        0,
+        acc.root_finder
+            .iter()
+            .map(|r| {
+                (
+                    r.wall_time_s,
+                    r.rel_error,
+                    r.tol_rel <= crate::theory::critical::ROOT_TOL_REL,
+                )
+            })
+            .collect(),
+    );
+    out.extend(panel(
+        view,
+        "acc-roots",
+        "kirchhoff_accuracy",
+        "Critical activity Γc",
+        "Relative error of Γc against the converged root vs wall time, for root-finder \
+         tolerances 10⁻³ … 10⁻¹⁵; ringed: the default tolerance 10⁻¹⁵. Errors of 0 are \
+         drawn at 10⁻¹⁶."
+            .into(),
+        "Relative error of Γc",
+        roots.into_iter().collect(),
+    )?);
+    let mut zs: Vec<f64> = acc.series.iter().map(|r| r.z).collect();
+    zs.dedup();
+    let mut curves = Vec::new();
+    for (i, z) in zs.iter().enumerate() {
+        let rows: Vec<_> = acc.series.iter().filter(|r| r.z == *z).collect();
+        let last = rows.len().saturating_sub(1);
+        curves.extend(curve(
+            format!("z = {z:.2}"),
+            i,
+            rows.iter()
+                .enumerate()
+                .map(|(k, r)| (r.wall_time_s, r.rel_error, k == last))
+                .collect(),
+        ));
+    }
+    out.extend(panel(
+        view,
+        "acc-series",
+        "kirchhoff_accuracy",
+        "Hypergeometric series ₀F₁(; 4/3; z)",
+        "Relative error of the truncated series against the fully converged sum vs wall \
+         time, for 5 … 60 terms; ringed: summation to convergence (the default). Errors of \
+         0 are drawn at 10⁻¹⁶."
+            .into(),
+        "Relative error",
+        curves,
+    )?);
+    Ok(out)
+}
+
+/// Profile-fit error against the synthetic truth over library density and bootstrap count.
+fn profile_fit_panel(view: &RunView, t: &ProfileAccuracy) -> Result<Option<Panel>> {
+    let pts = |err: fn(&crate::profile_fit::accuracy::AccuracyRow) -> Option<f64>| {
+        t.rows
+            .iter()
+            .filter_map(|r| {
+                err(r).map(|e| (r.library_build_s + r.fit_s, e, r.case == t.default_case))
+            })
+            .collect()
+    };
+    let curves: Vec<AccuracyCurve> = [
+        curve(
+            "median |ΔΓ/Γ|".into(),
+            0,
+            pts(|r| r.median_abs_rel_error_gamma),
+        ),
+        curve(
+            "median |Δt₀/t₀|".into(),
+            1,
+            pts(|r| r.median_abs_rel_error_t0),
+        ),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let cases: Vec<String> = t
+        .rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{}×{}/{}",
+                r.case.gamma_count, r.case.snapshots, r.case.bootstrap_replicates
+            )
+        })
+        .collect();
+    panel(
+        view,
+        "acc-profile-fit",
+        "profile_fit_accuracy",
+        "Profile fits",
+        format!(
+            "Median relative error of the fitted Γ and t₀ against the truth of {} simulated \
+             events vs wall time (library build + fits), over library density and bootstrap \
+             count (Γ values × snapshots / refits: {}); ringed: the workflow's {}×{}/{}.",
+            t.setup.n_events,
+            cases.join(", "),
+            t.default_case.gamma_count,
+            t.default_case.snapshots,
+            t.default_case.bootstrap_replicates
+        ),
+        "Median relative error",
+        curves,
+    )
+}
+
+/// The bead chain's threshold over time-step margin, bond stiffness and resolution.
+fn bead_chain_panel(view: &RunView, t: &AccuracyTable) -> Result<Option<Panel>> {
+    let mut curves = Vec::new();
+    for (i, (knob, label)) in [
+        (Knob::StabilityMargin, "time-step margin varies"),
+        (Knob::KBond, "bond stiffness varies"),
+        (Knob::LcSigma, "Lc/σ varies"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let pts = t
+            .rows
+            .iter()
+            .filter(|r| r.knob == knob)
+            .filter_map(|r| {
+                r.error_vs_reference
+                    .map(|e| (r.wall_time_s, e, r.is_default))
+            })
+            .collect();
+        curves.extend(curve(label.into(), i, pts));
+    }
+    panel(
+        view,
+        "acc-bead-chain",
+        "bead_chain_accuracy",
+        "Bead-chain threshold",
+        format!(
+            "Relative change of the bead chain's numerical buckling threshold (zero of the \
+             growth rate, analytic Lc = {}σ) against the finest setting of each knob vs wall \
+             time; ringed: the default. Errors of 0 (the reference itself) are drawn at \
+             10⁻¹⁶.",
+            t.analytic_lc_sigma
+        ),
+        "Relative threshold error",
+        curves,
+    )
+}

@@ -1,0 +1,194 @@
+//! Bead-chain steps (Methods, last paragraph; figure S6): the three collisions of S6a/b, the
+//! sweep over chain length that locates the numerical buckling threshold, and its accuracy
+//! against time step and bond stiffness.
+//!
+//! Lengths are scaled so that the analytic Lc is 10σ rather than the paper's 62.37σ while each
+//! chain keeps its L/Lc (hence its Γ): an explicit integrator's step count grows like Lc⁴ and
+//! the paper's size costs hours (see `simulate::runs`).
+
+use serde::{Deserialize, Serialize};
+
+use super::keys;
+use super::theory::CriticalActivity;
+use crate::error::{Error, Result};
+use crate::simulate::SimulateError;
+use crate::simulate::accuracy::{AccuracyConfig, AccuracyTable, accuracy_table};
+use crate::simulate::runs::{
+    CollisionModel, PaperRuns, ThresholdSweep, paper_runs, sweep_beads, threshold_sweep,
+};
+use crate::workflow::{StepContext, StepKind, StepOutput};
+
+fn failed(e: SimulateError) -> Error {
+    match e {
+        SimulateError::SceneSyntax { .. } | SimulateError::SceneValue(_) => {
+            Error::input(e.to_string())
+        }
+        _ => Error::failed(e.to_string()),
+    }
+}
+
+/// Model parameters a workflow may override.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainParams {
+    #[serde(default = "default_lc")]
+    pub lc_sigma: f64,
+    #[serde(default = "default_k_bond")]
+    pub k_bond: f64,
+    #[serde(default = "default_margin")]
+    pub stability_margin: f64,
+}
+
+fn default_lc() -> f64 {
+    10.0
+}
+fn default_k_bond() -> f64 {
+    2000.0
+}
+fn default_margin() -> f64 {
+    0.5
+}
+
+impl ChainParams {
+    fn apply(&self, mut m: CollisionModel) -> Result<CollisionModel> {
+        if !(self.lc_sigma > 1.0
+            && self.k_bond > 0.0
+            && self.stability_margin > 0.0
+            && self.stability_margin <= 1.0)
+        {
+            return Err(Error::input(
+                "bead chain: need lc_sigma > 1, k_bond > 0, 0 < stability_margin ≤ 1",
+            ));
+        }
+        m.lc_sigma = self.lc_sigma;
+        m.k_bond = self.k_bond;
+        m.stability_margin = self.stability_margin;
+        Ok(m)
+    }
+}
+
+pub struct BeadChainRuns;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunsParams {
+    #[serde(flatten)]
+    pub chain: ChainParams,
+    /// Trajectory frames stored per run (figure S6a).
+    #[serde(default = "default_frames")]
+    pub frames: usize,
+}
+
+fn default_frames() -> usize {
+    40
+}
+
+impl StepKind for BeadChainRuns {
+    type Params = RunsParams;
+    type Output = PaperRuns;
+    const NAME: &'static str = "bead_chain_runs";
+    const VERSION: u32 = 1;
+
+    fn run(p: &RunsParams, ctx: &StepContext) -> Result<StepOutput<PaperRuns>> {
+        let gc = ctx
+            .input::<CriticalActivity>("critical_gamma")?
+            .critical_gamma;
+        let model = p.chain.apply(CollisionModel::paper_default(gc))?;
+        let runs = paper_runs(&model, p.frames).map_err(failed)?;
+        Ok(StepOutput::new(runs))
+    }
+}
+
+pub struct BeadChainSweep;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepParams {
+    #[serde(flatten)]
+    pub chain: ChainParams,
+    /// Chain lengths from `from_lc`·Lc to `to_lc`·Lc, every bond length.
+    #[serde(default = "default_from")]
+    pub from_lc: f64,
+    #[serde(default = "default_to")]
+    pub to_lc: f64,
+}
+
+fn default_from() -> f64 {
+    0.8
+}
+fn default_to() -> f64 {
+    1.2
+}
+
+impl StepKind for BeadChainSweep {
+    type Params = SweepParams;
+    type Output = ThresholdSweep;
+    const NAME: &'static str = "bead_chain_sweep";
+    const VERSION: u32 = 1;
+
+    fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ThresholdSweep>> {
+        let gc = ctx
+            .input::<CriticalActivity>("critical_gamma")?
+            .critical_gamma;
+        let model = p.chain.apply(CollisionModel::sweep_default(gc))?;
+        let beads = sweep_beads(&model, p.from_lc, p.to_lc);
+        let sweep = threshold_sweep(&model, &beads).map_err(failed)?;
+        let threshold = sweep.threshold_lc_sigma.ok_or_else(|| {
+            Error::failed(format!(
+                "bead chain sweep {:.2}–{:.2} Lc did not bracket the threshold; widen from_lc/to_lc",
+                p.from_lc, p.to_lc
+            ))
+        })?;
+        let mut out = StepOutput::new(sweep.clone())
+            .result(keys::BEAD_CHAIN_ANALYTIC_LC, sweep.analytic_lc_sigma)
+            .result(keys::BEAD_CHAIN_THRESHOLD_LC, threshold);
+        if let Some(g) = sweep.growth_zero_lc_sigma {
+            out = out.result(keys::BEAD_CHAIN_GROWTH_ZERO_LC, g);
+        }
+        if let Some(r) = sweep.relative_difference {
+            out = out.result(keys::BEAD_CHAIN_THRESHOLD_REL_DIFF, r);
+        }
+        Ok(out)
+    }
+}
+
+pub struct BeadChainAccuracy;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AccuracyParams {
+    #[serde(default = "margins")]
+    pub stability_margins: Vec<f64>,
+    #[serde(default = "k_bonds")]
+    pub k_bonds: Vec<f64>,
+    #[serde(default)]
+    pub lc_sigmas: Vec<f64>,
+}
+
+fn margins() -> Vec<f64> {
+    AccuracyConfig::default().stability_margins
+}
+fn k_bonds() -> Vec<f64> {
+    AccuracyConfig::default().k_bonds
+}
+
+impl StepKind for BeadChainAccuracy {
+    type Params = AccuracyParams;
+    type Output = AccuracyTable;
+    const NAME: &'static str = "bead_chain_accuracy";
+    const VERSION: u32 = 1;
+
+    fn run(p: &AccuracyParams, ctx: &StepContext) -> Result<StepOutput<AccuracyTable>> {
+        let gc = ctx
+            .input::<CriticalActivity>("critical_gamma")?
+            .critical_gamma;
+        let config = AccuracyConfig {
+            stability_margins: p.stability_margins.clone(),
+            k_bonds: p.k_bonds.clone(),
+            lc_sigmas: p.lc_sigmas.clone(),
+            ..AccuracyConfig::default()
+        };
+        let table = accuracy_table(&CollisionModel::sweep_default(gc), &config).map_err(failed)?;
+        Ok(StepOutput::new(table))
+    }
+}

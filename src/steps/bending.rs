@@ -1,0 +1,116 @@
+//! Steps `bending_moduli` (per species: B from three-point bending, figures 2a, 2b, S1b–d) and
+//! `bending_comparison` (the two-sample test the paper reports as p = 6.87e-3).
+
+use serde::{Deserialize, Serialize};
+
+use super::calibration::Calibration;
+use super::keys::{self, Quantity, Stat};
+use super::{data, errors};
+use crate::analysis::bending::{
+    BendingFigureData, SpeciesBending, analyze_bending, bending_figure_data,
+};
+use crate::analysis::comparison::{BendingComparison, compare_bending_moduli};
+use crate::dataset::load::BENDING_FILE;
+use crate::error::{Error, Result};
+use crate::workflow::{StepContext, StepKind, StepOutput};
+
+pub struct BendingModuli;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BendingParams {}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct BendingOutput {
+    pub species: String,
+    pub bending: SpeciesBending,
+    pub figures: BendingFigureData,
+}
+
+impl StepKind for BendingModuli {
+    type Params = BendingParams;
+    type Output = BendingOutput;
+    const NAME: &'static str = "bending_moduli";
+    const VERSION: u32 = 1;
+
+    fn reads(_: &BendingParams, species: Option<&str>) -> Vec<String> {
+        species
+            .map(|s| format!("{s}/{BENDING_FILE}"))
+            .into_iter()
+            .collect()
+    }
+
+    fn run(_: &BendingParams, ctx: &StepContext) -> Result<StepOutput<BendingOutput>> {
+        let sp = ctx.species()?.to_string();
+        ctx.data_path(&format!("{sp}/{BENDING_FILE}"))?;
+        let rows = &data::species_data(ctx)?.bending;
+        let k = ctx
+            .input::<Calibration>("calibration")?
+            .pipette_k_nN_per_um
+            .value;
+        let bending = analyze_bending(rows, k).map_err(errors::analysis)?;
+        let figures = bending_figure_data(rows, k, &bending).map_err(errors::analysis)?;
+        let b = bending.bending_modulus_Jm;
+        let key = |s| keys::species(&sp, Quantity::BendingModulus, s);
+        let mut out = StepOutput::new(BendingOutput {
+            species: sp.clone(),
+            bending: bending.clone(),
+            figures,
+        })
+        .result(key(Stat::Median), b.median)
+        .result(key(Stat::Q1), b.q1)
+        .result(key(Stat::Q3), b.q3)
+        .result(key(Stat::NFilaments), b.n_filaments)
+        .result(key(Stat::NMeasurements), b.n_measurements);
+        for w in &bending.warnings {
+            out = out.note(format!("bending {sp}: {w:?}"));
+        }
+        Ok(out)
+    }
+}
+
+pub struct Comparison;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComparisonParams {
+    /// The two species compared; default: the first two of the manifest.
+    #[serde(default)]
+    pub species: Option<[String; 2]>,
+}
+
+impl StepKind for Comparison {
+    type Params = ComparisonParams;
+    type Output = BendingComparison;
+    const NAME: &'static str = "bending_comparison";
+    const VERSION: u32 = 1;
+
+    fn run(p: &ComparisonParams, ctx: &StepContext) -> Result<StepOutput<BendingComparison>> {
+        let all = ctx.inputs::<BendingModuli>("bending")?;
+        let pick = |id: &str| {
+            all.iter()
+                .find(|(s, _)| s == id)
+                .map(|(_, o)| o)
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "bending_comparison: no bending result for species '{id}'"
+                    ))
+                })
+        };
+        let (a, b) = match &p.species {
+            Some([a, b]) => (pick(a)?, pick(b)?),
+            None if all.len() >= 2 => (&all[0].1, &all[1].1),
+            None => {
+                return Err(Error::input(
+                    "bending_comparison needs at least two species",
+                ));
+            }
+        };
+        let c = compare_bending_moduli(&a.species, &a.bending, &b.species, &b.bending)
+            .map_err(errors::analysis)?;
+        Ok(StepOutput::new(c.clone())
+            .result(keys::BENDING_COMPARISON_P_VALUE, c.p_value)
+            .result(keys::BENDING_COMPARISON_TEST, &c.test)
+            .result(keys::BENDING_COMPARISON_WELCH_P_VALUE, c.welch_p_value))
+    }
+}
