@@ -52,9 +52,8 @@ impl StepKind for Fig4Panel {
 /// at least 20 frames (all, if none has), the one whose f is closest (in log) to the species'
 /// median f from the profile fits.
 pub fn characteristic(fits: &[FittedEvent]) -> Option<&FittedEvent> {
-    let mut fs: Vec<f64> = fits.iter().map(|f| f.fit.active_force_nN_per_um).collect();
-    fs.sort_by(f64::total_cmp);
-    let median = *fs.get(fs.len() / 2)?;
+    let fs: Vec<f64> = fits.iter().map(|f| f.fit.active_force_nN_per_um).collect();
+    let median = crate::stats::quantile::median("f", &fs).ok()?;
     let long = fits.iter().filter(|f| f.fit.n_frames >= 20).count() > 0;
     fits.iter()
         .filter(|f| !long || f.fit.n_frames >= 20)

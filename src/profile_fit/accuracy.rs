@@ -125,9 +125,9 @@ pub fn synthetic_events(
         .collect()
 }
 
-fn median(mut xs: Vec<f64>) -> Option<f64> {
-    xs.sort_by(f64::total_cmp);
-    xs.get(xs.len() / 2).copied()
+/// The crate's one median convention (type 7, `stats::quantile`); None for no values.
+fn median(xs: Vec<f64>) -> Option<f64> {
+    crate::stats::quantile::median("profile-fit accuracy", &xs).ok()
 }
 
 /// Runs every case on the same events. Events whose fit is refused are left out of the

@@ -9,6 +9,7 @@ use super::contour::PreparedFrame;
 use super::minimise::nelder_mead;
 use super::model::{ProfileModel, penalty, sample_contour};
 use super::procrustes::{Alignment, Moments};
+use crate::stats::quantile::quantile_sorted;
 
 /// The best theoretical profile for one frame on its own.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -166,7 +167,7 @@ pub(crate) fn outliers(distances: &[f64], k: f64, length_um: f64) -> Vec<usize> 
     }
     let mut sorted = distances.to_vec();
     sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
+    let median = quantile_sorted(&sorted, 0.5);
     let sigma = median / (2.0 * std::f64::consts::LN_2).sqrt();
     let threshold = (k * sigma).max(1e-3 * length_um);
     let out: Vec<usize> = (0..distances.len())
@@ -210,7 +211,7 @@ pub(crate) fn spike_mask(points: &[[f64; 2]], k: f64, length_um: f64) -> Vec<boo
     };
     let mut d: Vec<f64> = (1..m - 1).map(|j| spike(&keep, j)).collect();
     d.sort_by(f64::total_cmp);
-    let sigma = d[d.len() / 2] / (1.5f64.sqrt() * (2.0 * std::f64::consts::LN_2).sqrt());
+    let sigma = quantile_sorted(&d, 0.5) / (1.5f64.sqrt() * (2.0 * std::f64::consts::LN_2).sqrt());
     let threshold = (k * sigma * 1.5f64.sqrt()).max(1e-3 * length_um);
     for _ in 0..m / 10 {
         let (j, dj) = (1..m - 1)

@@ -16,6 +16,7 @@ use super::frame_fit::add_frame_moments;
 use super::minimise::nelder_mead;
 use super::model::{ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
+use crate::stats::quantile::quantile_sorted;
 
 #[derive(Clone, Copy)]
 pub(crate) struct GlobalProblem<'a> {
@@ -104,7 +105,7 @@ impl GlobalProblem<'_> {
 pub(crate) fn start_from_frames(frames: &[(f64, f64, f64)]) -> [f64; 3] {
     let mut lg: Vec<f64> = frames.iter().map(|f| f.0).collect();
     lg.sort_by(f64::total_cmp);
-    let ln_gamma = lg[lg.len() / 2];
+    let ln_gamma = quantile_sorted(&lg, 0.5);
     let k = frames.len() as f64;
     let mt = frames.iter().map(|f| f.2).sum::<f64>() / k;
     let mu = frames.iter().map(|f| f.1).sum::<f64>() / k;

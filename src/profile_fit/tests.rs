@@ -108,7 +108,7 @@ fn recovery_on_synthetic_events() {
         assert_eq!(fit.alignment.mirrored, truth.mirrored);
     }
     rel.sort_by(f64::total_cmp);
-    let median = rel[rel.len() / 2];
+    let median = crate::stats::quantile::quantile_sorted(&rel, 0.5);
     eprintln!("t0 coverage {covered_t0}, worst time-to-90 rel err {worst_tt:.4}");
     eprintln!("coverage {covered}/20, median |f_fit/f_true − 1| = {median:.4}");
     assert!(covered * 10 >= 9 * 20, "coverage {covered}/20");

@@ -1,44 +1,20 @@
 //! Special functions for p-values: log-gamma, regularized incomplete gamma and beta functions,
 //! the normal and Student-t tail probabilities.
 //!
-//! Written by hand because none of the crates already in the build provide them (statrs would
-//! be one more dependency for four functions). Algorithms: Lanczos log-gamma (g = 7, n = 9,
-//! Godfrey's coefficients), the series / Lentz continued fraction for the incomplete gamma and
-//! beta functions (Press et al., *Numerical Recipes*, 3rd ed., §6.2 and §6.4). Accuracy is close
-//! to machine precision for the arguments used here; the tests compare with tabulated values
-//! (Abramowitz & Stegun) and with closed forms (Cauchy and ν = 2 Student-t laws).
+//! log-gamma and erfc come from `libm`. The regularized incomplete gamma and beta functions are
+//! written by hand because no crate already in the build provides them (statrs would be one
+//! more dependency for two functions): the series / Lentz continued fraction of Press et al.,
+//! *Numerical Recipes*, 3rd ed., §6.2 and §6.4. Accuracy is close to machine precision for the
+//! arguments used here; the tests compare with tabulated values (Abramowitz & Stegun) and with
+//! closed forms (Cauchy and ν = 2 Student-t laws).
 
 const EPS: f64 = 1e-16;
 const FPMIN: f64 = 1e-300;
 const MAX_ITER: usize = 10_000;
 
-const LANCZOS_G: f64 = 7.0;
-const LANCZOS: [f64; 9] = [
-    0.999_999_999_999_809_9,
-    676.520_368_121_885_1,
-    -1_259.139_216_722_402_8,
-    771.323_428_777_653_1,
-    -176.615_029_162_140_6,
-    12.507_343_278_686_905,
-    -0.138_571_095_265_720_12,
-    9.984_369_578_019_572e-6,
-    1.505_632_735_149_311_6e-7,
-];
-
-/// ln Γ(x) for x > 0 (Lanczos approximation; reflection for x < 1/2).
+/// ln Γ(x) for x > 0 (libm's `lgamma`, the FreeBSD msun algorithm).
 pub fn ln_gamma(x: f64) -> f64 {
-    if x < 0.5 {
-        // Γ(x)Γ(1−x) = π / sin(πx); only reached for 0 < x < 1/2 here.
-        (std::f64::consts::PI / (std::f64::consts::PI * x).sin()).ln() - ln_gamma(1.0 - x)
-    } else {
-        let x = x - 1.0;
-        let mut a = LANCZOS[0];
-        for (i, c) in LANCZOS.iter().enumerate().skip(1) {
-            a += c / (x + i as f64);
-        }
-        let t = x + LANCZOS_G + 0.5;
-        0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-    }
+    libm::lgamma(x)
 }
 
 /// Regularized upper incomplete gamma function Q(a, x) = Γ(a, x)/Γ(a), a > 0, x ≥ 0.
@@ -89,13 +65,9 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
     }
 }
 
-/// Complementary error function erfc(x) = Q(1/2, x²) for x ≥ 0.
+/// Complementary error function (libm's `erfc`; the one implementation in the crate).
 pub fn erfc(x: f64) -> f64 {
-    if x >= 0.0 {
-        gamma_q(0.5, x * x)
-    } else {
-        2.0 - gamma_q(0.5, x * x)
-    }
+    libm::erfc(x)
 }
 
 /// Standard normal upper tail P(Z > z).

@@ -447,7 +447,10 @@ mod tests {
         estimates.sort_by(f64::total_cmp);
         let mut drawn = draw.bending_moduli_Jm.clone();
         drawn.sort_by(f64::total_cmp);
-        let (est, truth) = (estimates[estimates.len() / 2], drawn[drawn.len() / 2]);
+        let (est, truth) = (
+            crate::stats::quantile::quantile_sorted(&estimates, 0.5),
+            crate::stats::quantile::quantile_sorted(&drawn, 0.5),
+        );
         assert!((est / truth - 1.0).abs() < 0.03, "{est} vs {truth}");
     }
 

@@ -60,21 +60,10 @@ pub fn truncated_lognormal(
     None
 }
 
-/// Type-7 (linear interpolation) quantile of sorted data (Hyndman & Fan 1996, definition 7);
-/// None for no data.
+/// Type-7 quantile of sorted data (the crate's one convention, `stats::quantile`); None for
+/// no data.
 pub fn quantile_sorted(sorted: &[f64], p: f64) -> Option<f64> {
-    if sorted.is_empty() {
-        return None;
-    }
-    let h = (sorted.len() - 1) as f64 * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(sorted.len() - 1);
-    let (a, b) = (sorted[lo], sorted[hi]);
-    Some(if a == b {
-        a
-    } else {
-        a + (h - lo as f64) * (b - a)
-    })
+    (!sorted.is_empty()).then(|| crate::stats::quantile::quantile_sorted(sorted, p))
 }
 
 #[cfg(test)]
