@@ -1,5 +1,7 @@
 //! `buckle simulate SCENE.yaml`: one scene outside the workflow; only the effects the scene
-//! names are assembled, only the observables it asks for are recorded.
+//! names are assembled, only the observables it asks for are recorded. `--json` prints the
+//! whole [`crate::simulate::SceneOutput`]: steps, wall time, bead-steps per second and, for
+//! comparison, the explicit integrator's stability bound and step count.
 
 use std::path::Path;
 
@@ -33,13 +35,25 @@ pub fn simulate_cmd(scene_path: &Path, out: Option<&Path>, json: bool) -> Result
             serde_json::to_string(&output).map_err(|e| Error::failed(e.to_string()))?
         );
     } else {
+        let steps = match (output.rejected_steps, output.tolerance) {
+            (Some(rejected), Some(tol)) => format!(
+                "{} adaptive steps (tolerance {tol:.1e}, {rejected} rejected; dt {:.3e}…{:.3e}, \
+                 mean {:.3e})",
+                output.steps,
+                output.dt_min.unwrap_or(0.0),
+                output.dt_max.unwrap_or(0.0),
+                output.dt
+            ),
+            _ => format!("{} steps of dt = {:.3e}", output.steps, output.dt),
+        };
         println!(
-            "{file}: {} beads, {} steps of dt = {:.3e} (bound {:.3e}, set by {}); effects: {}",
+            "{file}: {} beads, {} integrator, {steps}; explicit bound {:.3e} set by {} \
+             ({:.3e} explicit steps); effects: {}",
             output.beads,
-            output.steps,
-            output.dt,
+            output.integrator,
             output.dt_stability_bound,
             output.stiffest_effect,
+            output.explicit_steps,
             output.effects.join(", ")
         );
         println!(

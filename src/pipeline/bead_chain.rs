@@ -159,35 +159,41 @@ pub struct BeadChainAccuracy;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AccuracyParams {
+    /// Explicit integrator: `dt = margin × stability bound`.
     #[serde(default = "margins")]
     pub stability_margins: Vec<f64>,
-    #[serde(default = "k_bonds")]
-    pub k_bonds: Vec<f64>,
-    #[serde(default)]
-    pub lc_sigmas: Vec<f64>,
+    /// Implicit integrator: local error tolerances, σ.
+    #[serde(default = "tolerances")]
+    pub tolerances: Vec<f64>,
 }
 
 fn margins() -> Vec<f64> {
     AccuracyConfig::default().stability_margins
 }
-fn k_bonds() -> Vec<f64> {
-    AccuracyConfig::default().k_bonds
+fn tolerances() -> Vec<f64> {
+    AccuracyConfig::default().tolerances
 }
 
 impl StepKind for BeadChainAccuracy {
     type Params = AccuracyParams;
     type Output = AccuracyTable;
     const NAME: &'static str = "bead_chain_accuracy";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(p: &AccuracyParams, ctx: &StepContext) -> Result<StepOutput<AccuracyTable>> {
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;
+        if p.stability_margins.iter().any(|m| !(*m > 0.0 && *m <= 1.0))
+            || p.tolerances.iter().any(|t| !(*t > 0.0 && t.is_finite()))
+        {
+            return Err(Error::input(
+                "bead_chain_accuracy: need 0 < stability_margins ≤ 1 and tolerances > 0",
+            ));
+        }
         let config = AccuracyConfig {
             stability_margins: p.stability_margins.clone(),
-            k_bonds: p.k_bonds.clone(),
-            lc_sigmas: p.lc_sigmas.clone(),
+            tolerances: p.tolerances.clone(),
             ..AccuracyConfig::default()
         };
         let table = accuracy_table(&CollisionModel::sweep_default(gc), &config).map_err(failed)?;

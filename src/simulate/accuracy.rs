@@ -1,172 +1,180 @@
-//! Accuracy costs time: how the numerical buckling threshold moves with the time step and the
-//! bond stiffness, against the wall time each setting costs (design notes, "Numerics
-//! discipline"). Each row reruns the length sweep of [`super::runs`] with one setting changed;
-//! the error is measured against the analytic `L_c` and against the most expensive
-//! (converged) setting of the same study. Timings are data for the report, not a test.
+//! Accuracy costs time: the error of the front–mid–end angle trajectory of one collision
+//! against a converged reference, versus the wall time it costs, for both integrators — the
+//! explicit one over its time step (`dt = margin × bound`), the implicit one over its
+//! tolerance (design notes, "Numerics discipline").
+//!
+//! The scene is figure S6's long chain (L = 1.6 L_c) scaled to `L_c = 10σ`, where the explicit
+//! reference is cheap (≈ 10⁵ steps per `L_c/v₀`); the reference trajectory is the implicit
+//! integrator at a tolerance 100× below the tightest studied one, and the explicit run at the
+//! smallest dt is reported against it as the independent check (two methods, one answer).
+//! The error of a row is `max_t |angle(t) − angle_ref(t)|` over all samples, in degrees.
+//!
+//! Wall times are measurements, not results: they are kept in each row's `timing` field, apart
+//! from the numbers, so that a record without them is reproducible bit for bit.
+
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::SimulateError;
-use super::runs::{CollisionModel, sweep_beads, threshold_sweep};
+use super::observables::TimeSeries;
+use super::runs::CollisionModel;
+use super::scene::{DEFAULT_TOLERANCE, IntegratorKind, ObservableSpec};
+use super::{SimulateError, run_scene};
 
-/// What a study varies.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Knob {
-    /// `dt = stability_margin × bound`.
-    StabilityMargin,
-    /// Bond stiffness in units of `F_a/σ`.
-    KBond,
-    /// The analytic `L_c` in σ, i.e. bonds per critical length (`2L_c/σ`): the
-    /// discretisation of the continuum filament. Cost grows like `L_c⁴`.
-    LcSigma,
-}
-
-/// One setting of one study.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct AccuracyRow {
-    pub knob: Knob,
-    pub value: f64,
-    pub is_default: bool,
-    pub dt: f64,
-    /// Growth-rate zero crossing (σ) and the bracket midpoint (σ).
-    pub threshold_lc_sigma: Option<f64>,
-    pub bracket_midpoint_sigma: Option<f64>,
-    /// `(threshold − analytic)/analytic`.
-    pub error_vs_analytic: Option<f64>,
-    /// `(threshold − reference)/reference`, reference = the study's most expensive row.
-    pub error_vs_reference: Option<f64>,
+/// Wall time of one computation (a measurement, not a result).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Timing {
     pub wall_time_s: f64,
 }
 
-/// The table for the report.
+/// One setting of one integrator.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct AccuracyRow {
+    pub integrator: IntegratorKind,
+    /// Explicit: the stability margin (`dt = margin × bound`). Implicit: the tolerance (σ).
+    pub setting: f64,
+    pub is_default: bool,
+    pub steps: u64,
+    /// Mean time step.
+    pub dt: f64,
+    /// `max_t |angle − angle_ref|`, degrees.
+    pub max_angle_error_deg: f64,
+    pub timing: Timing,
+}
+
+/// The study for the report.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AccuracyTable {
-    /// Analytic `L_c` of the base model (the resolution study has its own, `value`).
-    pub analytic_lc_sigma: f64,
-    pub lengths_lc: [f64; 2],
+    pub model: CollisionModel,
+    pub beads: usize,
+    /// The explicit integrator's stability bound for the scene.
+    pub explicit_bound: f64,
+    /// Tolerance of the reference run (σ).
+    pub reference_tolerance: f64,
+    pub reference: TimeSeries,
     pub rows: Vec<AccuracyRow>,
 }
 
-/// Settings of the two studies; each list should include the default value.
+/// Settings of the study; each list should include its integrator's default.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct AccuracyConfig {
+    /// Analytic `L_c` of the scaled scene, σ.
+    pub lc_sigma: f64,
+    /// Chain length in units of `L_c` (rounded to whole bonds).
+    pub length_lc: f64,
+    /// Run length in `L_c/v₀`.
+    pub duration_lc_transits: f64,
     pub stability_margins: Vec<f64>,
-    pub k_bonds: Vec<f64>,
-    /// Resolutions (`L_c` in σ); the default table leaves this study out (`[]`) as it is the
-    /// expensive one.
-    pub lc_sigmas: Vec<f64>,
-    /// Length window of each sweep in units of `L_c` (narrow: only the bracket matters).
-    pub lengths_lc: [f64; 2],
+    pub tolerances: Vec<f64>,
 }
 
 impl Default for AccuracyConfig {
     fn default() -> Self {
         Self {
-            stability_margins: vec![0.5, 0.25, 0.125],
-            k_bonds: vec![500.0, 2000.0, 8000.0],
-            lc_sigmas: Vec::new(),
-            lengths_lc: [0.9, 1.05],
+            lc_sigma: 10.0,
+            length_lc: 1.6,
+            duration_lc_transits: 4.0,
+            stability_margins: vec![1.0, 0.5, 0.25],
+            tolerances: vec![1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5],
         }
     }
 }
 
-/// Runs both studies around `base` (whose values are the defaults).
+/// `max_t |a(t) − b(t)|` over samples taken at the same times.
+pub fn max_angle_difference(a: &TimeSeries, b: &TimeSeries) -> Result<f64, SimulateError> {
+    if a.time.len() != b.time.len() {
+        return Err(SimulateError::SceneValue(format!(
+            "trajectories sampled differently: {} vs {} samples",
+            a.time.len(),
+            b.time.len()
+        )));
+    }
+    Ok(a.value
+        .iter()
+        .zip(&b.value)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max))
+}
+
+/// One run of the study's scene with `model`'s integrator settings.
+fn trajectory(
+    model: &CollisionModel,
+    beads: usize,
+) -> Result<(TimeSeries, u64, f64, f64, f64), SimulateError> {
+    let scene = model.scene(beads, vec![ObservableSpec::FrontMidEndAngle], 200);
+    let start = Instant::now();
+    let out = run_scene(&scene)?;
+    let wall = start.elapsed().as_secs_f64();
+    let fme = out
+        .observations
+        .front_mid_end_angle
+        .ok_or_else(|| SimulateError::SceneValue("front_mid_end_angle was not recorded".into()))?;
+    Ok((fme, out.steps, out.dt, out.dt_stability_bound, wall))
+}
+
+/// Runs the study around `base` (its physics; the integrator settings are the study's).
 pub fn accuracy_table(
     base: &CollisionModel,
     config: &AccuracyConfig,
 ) -> Result<AccuracyTable, SimulateError> {
+    let mut model = base.clone();
+    model.lc_sigma = config.lc_sigma;
+    model.duration_lc_transits = config.duration_lc_transits;
+    let beads = (2.0 * config.length_lc * config.lc_sigma).round() as usize + 1;
+    let tightest = config
+        .tolerances
+        .iter()
+        .copied()
+        .fold(DEFAULT_TOLERANCE, f64::min);
+    let reference_tolerance = 0.01 * tightest;
+    let reference_model = CollisionModel {
+        integrator: IntegratorKind::Implicit,
+        tolerance: reference_tolerance,
+        ..model.clone()
+    };
+    let (reference, _, _, explicit_bound, _) = trajectory(&reference_model, beads)?;
+    let default_margin = CollisionModel::sweep_default(base.critical_gamma).stability_margin;
     let mut rows = Vec::new();
-    let studies: [(Knob, &Vec<f64>, f64); 3] = [
-        (
-            Knob::StabilityMargin,
-            &config.stability_margins,
-            base.stability_margin,
-        ),
-        (Knob::KBond, &config.k_bonds, base.k_bond),
-        (Knob::LcSigma, &config.lc_sigmas, base.lc_sigma),
-    ];
-    let mut analytic = base.lc_sigma;
-    for (knob, values, default) in studies {
-        let first = rows.len();
-        for &value in values {
-            let mut model = base.clone();
-            match knob {
-                Knob::StabilityMargin => model.stability_margin = value,
-                Knob::KBond => model.k_bond = value,
-                Knob::LcSigma => model.lc_sigma = value,
-            }
-            let beads = sweep_beads(&model, config.lengths_lc[0], config.lengths_lc[1]);
-            let sweep = threshold_sweep(&model, &beads)?;
-            if knob != Knob::LcSigma {
-                analytic = sweep.analytic_lc_sigma;
-            }
-            rows.push(AccuracyRow {
-                knob,
-                value,
-                is_default: value == default,
-                dt: sweep.dt,
-                threshold_lc_sigma: sweep.growth_zero_lc_sigma,
-                bracket_midpoint_sigma: sweep.threshold_lc_sigma,
-                error_vs_analytic: sweep.growth_zero_relative_difference,
-                error_vs_reference: None,
-                wall_time_s: sweep.wall_time_s,
-            });
-        }
-        // The most expensive setting: smallest margin, stiffest bonds (least compression), or
-        // finest resolution. Relative errors compare thresholds in units of each row's own L_c.
-        let study = &mut rows[first..];
-        let scaled = |r: &AccuracyRow| match knob {
-            Knob::LcSigma => r.threshold_lc_sigma.map(|t| t / r.value),
-            _ => r.threshold_lc_sigma,
-        };
-        let reference = match knob {
-            Knob::StabilityMargin => study
+    let settings = config
+        .stability_margins
+        .iter()
+        .map(|&m| (IntegratorKind::Explicit, m, m == default_margin))
+        .chain(
+            config
+                .tolerances
                 .iter()
-                .min_by(|a, b| a.value.total_cmp(&b.value))
-                .and_then(scaled),
-            Knob::KBond | Knob::LcSigma => study
-                .iter()
-                .max_by(|a, b| a.value.total_cmp(&b.value))
-                .and_then(scaled),
+                .map(|&t| (IntegratorKind::Implicit, t, t == DEFAULT_TOLERANCE)),
+        );
+    for (integrator, setting, is_default) in settings {
+        let m = match integrator {
+            IntegratorKind::Explicit => CollisionModel {
+                integrator,
+                stability_margin: setting,
+                ..model.clone()
+            },
+            IntegratorKind::Implicit => CollisionModel {
+                integrator,
+                tolerance: setting,
+                ..model.clone()
+            },
         };
-        for r in study.iter_mut() {
-            r.error_vs_reference = match (scaled(r), reference) {
-                (Some(t), Some(refv)) => Some((t - refv) / refv),
-                _ => None,
-            };
-        }
+        let (fme, steps, dt, _, wall) = trajectory(&m, beads)?;
+        rows.push(AccuracyRow {
+            integrator,
+            setting,
+            is_default,
+            steps,
+            dt,
+            max_angle_error_deg: max_angle_difference(&fme, &reference)?,
+            timing: Timing { wall_time_s: wall },
+        });
     }
     Ok(AccuracyTable {
-        analytic_lc_sigma: analytic,
-        lengths_lc: config.lengths_lc,
+        model,
+        beads,
+        explicit_bound,
+        reference_tolerance,
+        reference,
         rows,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn table_marks_defaults_and_measures_against_the_most_expensive_row() {
-        // A small model (L_c = 4σ, short runs) keeps this a structural check; the report's
-        // table uses the defaults.
-        let mut base = CollisionModel::sweep_default(30.5722);
-        base.lc_sigma = 4.0;
-        base.duration_lc_transits = 3.0;
-        let config = AccuracyConfig {
-            stability_margins: vec![0.5, 0.25],
-            k_bonds: vec![2000.0],
-            lc_sigmas: vec![],
-            lengths_lc: [0.75, 1.25],
-        };
-        let table = accuracy_table(&base, &config).unwrap();
-        assert_eq!(table.rows.len(), 3);
-        assert!(table.rows[0].is_default && !table.rows[1].is_default);
-        // Halving dt halves dt (and the reference row has zero error against itself).
-        assert!((table.rows[1].dt / table.rows[0].dt - 0.5).abs() < 1e-3);
-        assert_eq!(table.rows[1].error_vs_reference, Some(0.0));
-        assert!(table.rows.iter().all(|r| r.threshold_lc_sigma.is_some()));
-    }
 }

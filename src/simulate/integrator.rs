@@ -1,35 +1,93 @@
-//! Euler–Maruyama integration of the overdamped Langevin equation `γ dx = F dt + √(2kTγ) dW`
-//! (Kloeden & Platen 1992, §10.2), over exactly the effects a scene names.
+//! Integration of the overdamped Langevin equation `γ dx = F dt + √(2kTγ) dW` over exactly the
+//! effects a scene names, by one of two integrators (`run.integrator`):
 //!
-//! Time step. Without noise the step is explicit Euler on `dx/dt = M F(x)`, stable when
-//! `dt < 2/λ_max(M ∂F/∂x)`. Each effect reports an upper bound of its own force-Jacobian norm
-//! (bonds `4k_bond`, bending `16κ_b/a²`, WCA contacts the stiffness at their expected load,
-//! propulsion `4F_a/a`); their sum bounds the total (Weyl), so
+//! - `implicit` (default, [`super::implicit`]): bonds, bending and obstacle contacts linearly
+//!   implicit with their exact Jacobian and a banded solve; adaptive ROS2 steps from a local
+//!   error estimate without noise, drift-implicit Euler–Maruyama at a fixed step with noise.
+//! - `explicit`: Euler–Maruyama (Kloeden & Platen 1992, §10.2), the reference.
+//!
+//! Explicit time step. Without noise the step is explicit Euler on `dx/dt = M F(x)`, stable
+//! when `dt < 2/λ_max(M ∂F/∂x)`. Each effect reports an upper bound of its own force-Jacobian
+//! norm (bonds `4k_bond`, bending `16κ_b/a²`, WCA contacts the stiffness at their expected
+//! load, propulsion `4F_a/a`); their sum bounds the total (Weyl), so
 //! `dt_bound = 2γ_min / Σ λ_e` and `dt = stability_margin × dt_bound` (default margin 0.5,
 //! which also makes a passive chain's energy decrease monotonically by the descent lemma:
 //! `U(x − h∇U) ≤ U(x) − h(1 − hλ/2)|∇U|²`). The run is split into an integer number of equal
-//! steps, so `dt` is rounded down to divide the duration.
+//! steps, so `dt` is rounded down to divide the duration. The implicit integrator reports the
+//! same bound for comparison; with noise its fixed step uses the bound of the effects that
+//! stay explicit.
 
 use super::SimulateError;
 use super::Vec2;
+use super::banded::{BlockBand, Mat2};
 use super::effects::friction::Mobility;
 use super::effects::thermal_noise::ThermalNoise;
 use super::effects::{self, Effect};
+use super::implicit::{Implicit, ImplicitStats};
 use super::observables::{Observations, Recorder};
-use super::scene::{ChainSpec, Scene};
+use super::scene::{ChainSpec, IntegratorKind, Scene};
+
+/// The force side of the chain: the effects present and the mobility.
+pub struct ChainForces {
+    effects: Vec<Box<dyn Effect>>,
+    mobility: Mobility,
+    forces: Vec<Vec2>,
+}
+
+impl ChainForces {
+    /// Total force of every effect present at `x`, into `self.forces`.
+    fn total_forces(&mut self, x: &[Vec2]) {
+        self.forces.iter_mut().for_each(|f| *f = Vec2::zeros());
+        for e in self.effects.iter_mut() {
+            e.add_forces(x, &mut self.forces);
+        }
+    }
+
+    /// Makes the mobility the one at `x` (anisotropic friction follows the tangents).
+    pub fn prepare_mobility(&mut self, x: &[Vec2]) {
+        self.mobility.update(x);
+    }
+
+    /// Bead velocities `M F(x)`; leaves the mobility at `x`.
+    pub fn velocity(&mut self, x: &[Vec2], out: &mut [Vec2]) {
+        self.total_forces(x);
+        self.mobility.update(x);
+        for (i, (v, f)) in out.iter_mut().zip(&self.forces).enumerate() {
+            *v = self.mobility.apply(i, *f);
+        }
+    }
+
+    /// `∂F/∂x` of the effects taken implicitly, added into `jac`.
+    pub fn jacobian(&mut self, x: &[Vec2], jac: &mut BlockBand) {
+        for e in self.effects.iter_mut().filter(|e| e.implicit()) {
+            e.add_jacobian(x, jac);
+        }
+    }
+
+    pub fn mobility_block(&self, i: usize) -> Mat2 {
+        self.mobility.block(i)
+    }
+
+    pub fn mobility_noise(&self, i: usize, dt: f64, kt: f64, z: [f64; 2]) -> Vec2 {
+        self.mobility.noise(i, dt, kt, z)
+    }
+}
 
 /// A chain, its effects, and the stepping state.
 pub struct Integrator {
+    kind: IntegratorKind,
+    chain: ChainForces,
     positions: Vec<Vec2>,
-    forces: Vec<Vec2>,
-    effects: Vec<Box<dyn Effect>>,
-    mobility: Mobility,
     noise: Option<ThermalNoise>,
-    dt: f64,
+    /// Fixed step (explicit, or implicit with noise); `None` for adaptive implicit runs.
+    dt: Option<f64>,
     bound: f64,
     stiffest: &'static str,
+    duration: f64,
+    tolerance: f64,
     time: f64,
     steps: u64,
+    implicit: Option<Implicit>,
 }
 
 /// A unit vector at `deg`, with components that are zero to rounding set exactly to zero so an
@@ -48,61 +106,126 @@ pub fn initial_positions(chain: &ChainSpec) -> Vec<Vec2> {
     (0..chain.beads).map(|i| head + back * i as f64).collect()
 }
 
+/// `2γ_min/Σλ` over `stiffnesses` (∞ if none is stiff).
+fn stability_bound(gamma_min: f64, stiffnesses: impl Iterator<Item = f64>) -> f64 {
+    let total: f64 = stiffnesses.sum();
+    if total > 0.0 {
+        2.0 * gamma_min / total
+    } else {
+        f64::INFINITY
+    }
+}
+
 impl Integrator {
     /// Assembles the effects the scene names and chooses the time step.
     pub fn new(scene: &Scene) -> Result<Self, SimulateError> {
         scene.validate()?;
         let n = scene.chain.beads;
+        let run = &scene.run;
         let effects = effects::build(scene);
         let gamma_min = scene.effects.friction.min_gamma();
-        let total: f64 = effects.iter().map(|e| e.stiffness()).sum();
         let stiffest = effects
             .iter()
             .max_by(|a, b| a.stiffness().total_cmp(&b.stiffness()))
             .map(|e| e.name())
             .unwrap_or("none");
-        let bound = if total > 0.0 {
-            2.0 * gamma_min / total
-        } else {
-            f64::INFINITY
+        let bound = stability_bound(gamma_min, effects.iter().map(|e| e.stiffness()));
+        let sample_interval = run.duration / run.samples as f64;
+        let fixed = |bound: f64| {
+            let target = run
+                .dt
+                // No stiffness at all (e.g. a lone free bead): sample resolution is enough.
+                .unwrap_or(if bound.is_finite() {
+                    run.stability_margin * bound
+                } else {
+                    sample_interval
+                });
+            let steps = (run.duration / target).ceil().max(1.0);
+            run.duration / steps
         };
-        let margin_dt = scene.run.stability_margin * bound;
-        let dt_target = match scene.run.dt {
-            Some(dt) if dt > bound => {
-                return Err(SimulateError::SceneValue(format!(
-                    "run.dt = {dt} exceeds the explicit stability bound {bound:.3e} set by \
-                     `{stiffest}`"
-                )));
-            }
-            Some(dt) => dt,
-            // No stiffness at all (e.g. a lone free bead): sample resolution is enough.
-            None if !margin_dt.is_finite() => scene.run.duration / scene.run.samples as f64,
-            None => margin_dt,
-        };
-        let steps = (scene.run.duration / dt_target).ceil().max(1.0);
-        let dt = scene.run.duration / steps;
         let noise = scene
             .effects
             .thermal_noise
             .as_ref()
             .map(|t| ThermalNoise::new(t.kt, scene.seed, n));
+        let (dt, implicit) = match run.integrator {
+            IntegratorKind::Explicit => {
+                if let Some(dt) = run.dt
+                    && dt > bound
+                {
+                    return Err(SimulateError::SceneValue(format!(
+                        "run.dt = {dt} exceeds the explicit stability bound {bound:.3e} set by \
+                         `{stiffest}`"
+                    )));
+                }
+                (Some(fixed(bound)), None)
+            }
+            IntegratorKind::Implicit => {
+                let dt = noise.as_ref().map(|_| {
+                    let explicit_part = stability_bound(
+                        gamma_min,
+                        effects
+                            .iter()
+                            .filter(|e| !e.implicit())
+                            .map(|e| e.stiffness()),
+                    );
+                    if run.dt.is_some() {
+                        fixed(explicit_part)
+                    } else {
+                        fixed(explicit_part.min(sample_interval / run.stability_margin))
+                    }
+                });
+                let cap = if noise.is_some() {
+                    f64::INFINITY
+                } else {
+                    run.dt.unwrap_or(f64::INFINITY)
+                };
+                let imp = Implicit::new(n, scene.chain.sigma, run.tolerance, cap, run.duration);
+                (dt, Some(imp))
+            }
+        };
         Ok(Self {
+            kind: run.integrator,
+            chain: ChainForces {
+                effects,
+                mobility: Mobility::new(&scene.effects.friction, n),
+                forces: vec![Vec2::zeros(); n],
+            },
             positions: initial_positions(&scene.chain),
-            forces: vec![Vec2::zeros(); n],
-            effects,
-            mobility: Mobility::new(&scene.effects.friction, n),
             noise,
             dt,
             bound,
             stiffest,
+            duration: run.duration,
+            tolerance: run.tolerance,
             time: 0.0,
             steps: 0,
+            implicit,
         })
     }
 
-    pub fn dt(&self) -> f64 {
-        self.dt
+    pub fn kind(&self) -> IntegratorKind {
+        self.kind
     }
+    /// The fixed step, or for an adaptive run the mean step so far (`time/steps`, the run's
+    /// duration before the first step).
+    pub fn dt(&self) -> f64 {
+        self.dt.unwrap_or(if self.steps > 0 {
+            self.time / self.steps as f64
+        } else {
+            self.duration
+        })
+    }
+    /// Whether steps are chosen by error control (implicit without noise).
+    pub fn is_adaptive(&self) -> bool {
+        self.dt.is_none()
+    }
+    /// The implicit run's tolerance (`None` for fixed-step runs).
+    pub fn tolerance(&self) -> Option<f64> {
+        self.is_adaptive().then_some(self.tolerance)
+    }
+    /// The explicit integrator's stability bound for this scene (reported by both integrators,
+    /// for comparison).
     pub fn stability_bound(&self) -> f64 {
         self.bound
     }
@@ -112,6 +235,10 @@ impl Integrator {
     pub fn steps_taken(&self) -> u64 {
         self.steps
     }
+    /// Accepted/rejected steps and the step-size range of an implicit run.
+    pub fn implicit_stats(&self) -> Option<ImplicitStats> {
+        self.implicit.as_ref().map(|i| i.stats)
+    }
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -119,7 +246,7 @@ impl Integrator {
         &self.positions
     }
     pub fn effect_names(&self) -> Vec<&'static str> {
-        self.effects.iter().map(|e| e.name()).collect()
+        self.chain.effects.iter().map(|e| e.name()).collect()
     }
 
     /// Replaces the configuration (tests start from bent chains).
@@ -137,7 +264,8 @@ impl Integrator {
 
     /// Sum of the potential energies of the conservative effects present.
     pub fn potential_energy(&self) -> f64 {
-        self.effects
+        self.chain
+            .effects
             .iter()
             .filter_map(|e| e.energy(&self.positions))
             .sum()
@@ -145,35 +273,69 @@ impl Integrator {
 
     /// One Euler–Maruyama step: the present effects add their forces over the whole chain,
     /// then the mobility moves the beads (with noise only if the scene has it).
-    pub fn step(&mut self) {
-        self.forces.iter_mut().for_each(|f| *f = Vec2::zeros());
-        for e in self.effects.iter_mut() {
-            e.add_forces(&self.positions, &mut self.forces);
-        }
+    fn explicit_step(&mut self, dt: f64) {
+        self.chain.total_forces(&self.positions);
+        let c = &mut self.chain;
         match self.noise.as_mut() {
-            None => self
-                .mobility
-                .drift(&mut self.positions, &self.forces, self.dt),
+            None => c.mobility.drift(&mut self.positions, &c.forces, dt),
             Some(noise) => {
                 let kt = noise.kt();
                 let normals = noise.draw();
-                self.mobility.drift_with_noise(
-                    &mut self.positions,
-                    &self.forces,
-                    self.dt,
-                    kt,
-                    normals,
-                );
+                c.mobility
+                    .drift_with_noise(&mut self.positions, &c.forces, dt, kt, normals);
             }
         }
+    }
+
+    /// One step of fixed size `dt` of the scene's integrator.
+    fn fixed_step(&mut self, dt: f64) -> Result<(), SimulateError> {
+        match (&mut self.implicit, self.noise.as_mut()) {
+            (Some(imp), Some(noise)) => {
+                let kt = noise.kt();
+                let normals = noise.draw();
+                if !imp.noisy_step(&mut self.chain, &mut self.positions, dt, kt, normals) {
+                    return Err(SimulateError::SingularStep {
+                        time: self.time,
+                        dt,
+                    });
+                }
+            }
+            _ => self.explicit_step(dt),
+        }
         self.steps += 1;
-        self.time = self.steps as f64 * self.dt;
+        self.time = self.steps as f64 * dt;
+        Ok(())
+    }
+
+    /// One adaptive step towards `target` (never past it).
+    fn adaptive_step(&mut self, target: f64) -> Result<(), SimulateError> {
+        let Some(imp) = self.implicit.as_mut() else {
+            return Err(SimulateError::SceneValue(
+                "adaptive step without the implicit integrator".into(),
+            ));
+        };
+        imp.adaptive_step(&mut self.chain, &mut self.positions, &mut self.time, target)?;
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// One step of the scene's integrator (an adaptive step is not limited by the run's end),
+    /// followed by a finiteness check.
+    pub fn step(&mut self) -> Result<(), SimulateError> {
+        match self.dt {
+            Some(dt) => self.fixed_step(dt)?,
+            None => self.adaptive_step(f64::INFINITY)?,
+        }
+        self.check_finite()
     }
 
     /// `n` steps, then a finiteness check (a blow-up is an error, never a silent NaN).
     pub fn advance(&mut self, n: u64) -> Result<(), SimulateError> {
         for _ in 0..n {
-            self.step();
+            match self.dt {
+                Some(dt) => self.fixed_step(dt)?,
+                None => self.adaptive_step(f64::INFINITY)?,
+            }
         }
         self.check_finite()
     }
@@ -189,38 +351,63 @@ impl Integrator {
             Err(SimulateError::NonFinite {
                 step: self.steps,
                 time: self.time,
-                dt: self.dt,
+                dt: self.dt(),
             })
         }
     }
 
     /// Runs the whole scene and records the observables it asks for.
     pub fn run(&mut self, scene: &Scene) -> Result<Observations, SimulateError> {
-        let total = (scene.run.duration / self.dt).round() as u64;
-        let mut recorder = Recorder::new(scene, total)?;
-        recorder.sample(0, 0.0, &self.positions);
-        if recorder.needs_every_step() {
-            for k in 1..=total {
-                self.step();
-                recorder.after_step(self.time, &self.positions);
-                if recorder.wants(k) {
+        let mut recorder = Recorder::new(scene)?;
+        recorder.start(&self.positions);
+        let every = recorder.needs_every_step();
+        let points = recorder.points().to_vec();
+        match self.dt {
+            Some(dt) => {
+                let total = (self.duration / dt).round() as u64;
+                let mut k = 0;
+                for p in points.iter().chain(std::iter::once(&END)) {
+                    let target = if p == &END { total } else { p.step(total) };
+                    while k < target {
+                        self.fixed_step(dt)?;
+                        k += 1;
+                        if every {
+                            recorder.after_step(self.time, &self.positions);
+                        }
+                    }
                     self.check_finite()?;
-                    recorder.sample(k, self.time, &self.positions);
+                    recorder.record(p, self.time, &self.positions);
                 }
             }
-        } else {
-            let mut k = 0;
-            while let Some(next) = recorder.next_sample_after(k) {
-                self.advance(next - k)?;
-                k = next;
-                recorder.sample(k, self.time, &self.positions);
+            None => {
+                for p in points.iter().chain(std::iter::once(&END)) {
+                    let target = if p.fraction >= 1.0 {
+                        self.duration
+                    } else {
+                        p.fraction * self.duration
+                    };
+                    while self.time < target {
+                        self.adaptive_step(target)?;
+                        if every {
+                            recorder.after_step(self.time, &self.positions);
+                        }
+                    }
+                    self.check_finite()?;
+                    recorder.record(p, self.time, &self.positions);
+                }
             }
-            self.advance(total - k)?;
         }
         self.check_finite()?;
         Ok(recorder.finish())
     }
 }
+
+/// The end of the run, reached whether or not it is a sample point; records nothing.
+const END: crate::simulate::observables::SamplePoint = crate::simulate::observables::SamplePoint {
+    fraction: 1.0,
+    series: false,
+    frame: false,
+};
 
 #[cfg(test)]
 mod tests {
@@ -234,54 +421,79 @@ mod tests {
         }
     }
 
+    /// The scene text with `run.integrator` set.
+    fn with(yaml: &str, kind: &str) -> Scene {
+        scene(&yaml.replace("run: {", &format!("run: {{integrator: {kind}, ")))
+    }
+
     #[test]
     fn free_straight_chain_glides_at_active_force_over_gamma() {
         // Closed form: a straight chain has equal tangents, bonds and bending are at rest, so
         // every bead moves at v = F_a/γ along the heading.
-        let s = scene(
-            "chain: {beads: 31, head: [0, 0], heading_deg: 30}
+        let text = "chain: {beads: 31, head: [0, 0], heading_deg: 30}
 effects: {bonds: {k_bond: 1000}, bending: {kappa_b: 50}, propulsion: {active_force: 1.5},
           friction: {isotropic: {gamma: 2.0}}}
-run: {duration: 4.0}",
-        );
-        let mut it = Integrator::new(&s).unwrap();
-        let start = it.positions().to_vec();
-        it.run(&s).unwrap();
-        let v = 1.5 / 2.0;
-        let dir = Vec2::new(30f64.to_radians().cos(), 30f64.to_radians().sin());
-        for (x0, x1) in start.iter().zip(it.positions()) {
-            let moved = x1 - x0;
-            assert!((moved - dir * v * 4.0).norm() < 1e-9, "{moved:?}");
+run: {duration: 4.0}";
+        for kind in ["explicit", "implicit"] {
+            let s = with(text, kind);
+            let mut it = Integrator::new(&s).unwrap();
+            let start = it.positions().to_vec();
+            it.run(&s).unwrap();
+            let v = 1.5 / 2.0;
+            let dir = Vec2::new(30f64.to_radians().cos(), 30f64.to_radians().sin());
+            for (x0, x1) in start.iter().zip(it.positions()) {
+                let moved = x1 - x0;
+                assert!((moved - dir * v * 4.0).norm() < 1e-9, "{kind}: {moved:?}");
+            }
         }
     }
 
     #[test]
     fn anisotropic_friction_glides_at_active_force_over_parallel_gamma() {
-        let s = scene(
-            "chain: {beads: 5, heading_deg: 90}
+        for kind in ["explicit", "implicit"] {
+            let s = with(
+                "chain: {beads: 5, heading_deg: 90}
 effects: {bonds: {}, propulsion: {active_force: 1.0},
           friction: {anisotropic: {parallel: 4.0, perpendicular: 1.0}}}
 run: {duration: 2.0}",
-        );
-        let mut it = Integrator::new(&s).unwrap();
-        it.run(&s).unwrap();
-        assert!((it.positions()[0] - Vec2::new(0.0, 0.5)).norm() < 1e-9);
+                kind,
+            );
+            let mut it = Integrator::new(&s).unwrap();
+            it.run(&s).unwrap();
+            assert!(
+                (it.positions()[0] - Vec2::new(0.0, 0.5)).norm() < 1e-9,
+                "{kind}"
+            );
+        }
     }
 
     #[test]
     fn obstacle_without_propulsion_moves_nothing() {
         // Chain at rest, straight, just inside the trap's opening but out of WCA range: all
         // forces vanish, positions stay bit-identical.
-        let s = scene(
-            "chain: {beads: 21, head: [3, 0.2], heading_deg: 180}
+        for kind in ["explicit", "implicit"] {
+            let s = with(
+                "chain: {beads: 21, head: [3, 0.2], heading_deg: 180}
 effects: {bonds: {}, bending: {kappa_b: 20}, obstacle: {v_trap: {angle_deg: 90}},
           friction: isotropic}
 run: {duration: 10.0}",
-        );
-        let mut it = Integrator::new(&s).unwrap();
-        let start = it.positions().to_vec();
-        it.run(&s).unwrap();
-        assert_eq!(start, it.positions());
+                kind,
+            );
+            let mut it = Integrator::new(&s).unwrap();
+            let start = it.positions().to_vec();
+            it.run(&s).unwrap();
+            assert_eq!(start, it.positions(), "{kind}");
+        }
+    }
+
+    /// A quarter circle of radius 4 with 5 % stretched bonds: both bending and bonds relax.
+    fn quarter_circle() -> Vec<Vec2> {
+        (0..25)
+            .map(|i| {
+                let phi = i as f64 * 0.525 / 4.0;
+                Vec2::new(4.0 * phi.sin(), 4.0 * (1.0 - phi.cos()))
+            })
+            .collect()
     }
 
     #[test]
@@ -289,26 +501,53 @@ run: {duration: 10.0}",
         let s = scene(
             "chain: {beads: 25}
 effects: {bonds: {k_bond: 500}, bending: {kappa_b: 5}, friction: isotropic}
-run: {duration: 1.0}",
+run: {duration: 1.0, integrator: explicit}",
         );
         let mut it = Integrator::new(&s).unwrap();
-        // A quarter circle of radius 4 with 5 % stretched bonds: both bending and bonds relax.
-        let bent: Vec<Vec2> = (0..25)
-            .map(|i| {
-                let phi = i as f64 * 0.525 / 4.0;
-                Vec2::new(4.0 * phi.sin(), 4.0 * (1.0 - phi.cos()))
-            })
-            .collect();
-        it.set_positions(bent).unwrap();
+        it.set_positions(quarter_circle()).unwrap();
         let mut last = it.potential_energy();
         let first = last;
         for _ in 0..20_000 {
-            it.step();
+            it.step().unwrap();
             let e = it.potential_energy();
             assert!(e <= last, "energy rose from {last} to {e}");
             last = e;
         }
         assert!(last < 0.5 * first, "barely relaxed: {first} -> {last}");
+    }
+
+    #[test]
+    fn implicit_relaxation_of_a_bent_chain_matches_the_explicit_reference() {
+        // Second method: explicit Euler at a quarter of its stability bound (first order, its
+        // error ≈ dt·|x''|, ~1e-5 here). The implicit run at tolerance 1e-5 takes far fewer
+        // steps and ends at the same shape.
+        let text = "chain: {beads: 25}
+effects: {bonds: {k_bond: 500}, bending: {kappa_b: 5}, friction: isotropic}
+run: {duration: 2.0, stability_margin: 0.25, tolerance: 1.0e-5}";
+        let end = |kind: &str| {
+            let s = with(text, kind);
+            let mut it = Integrator::new(&s).unwrap();
+            it.set_positions(quarter_circle()).unwrap();
+            it.run(&s).unwrap();
+            (
+                it.positions().to_vec(),
+                it.steps_taken(),
+                it.potential_energy(),
+            )
+        };
+        let (xe, steps_e, ue) = end("explicit");
+        let (xi, steps_i, ui) = end("implicit");
+        let dev = xe
+            .iter()
+            .zip(&xi)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        assert!(dev < 2e-4, "max bead distance {dev}");
+        assert!((ue - ui).abs() < 1e-3 * ue.abs().max(1e-6), "{ue} vs {ui}");
+        assert!(
+            steps_i * 10 < steps_e,
+            "{steps_i} implicit vs {steps_e} explicit steps"
+        );
     }
 
     #[test]
@@ -318,7 +557,7 @@ run: {duration: 1.0}",
                 "chain: {{beads: 15, head: [1.5, 0.1], heading_deg: 180}}
 effects: {{bonds: {{}}, bending: {{kappa_b: {kappa}}}, propulsion: {{active_force: 1}},
           obstacle: {{v_trap: {{angle_deg: 90}}}}, friction: isotropic}}
-run: {{duration: 0.2}}
+run: {{duration: 0.2, integrator: explicit}}
 observe: [front_mid_end_angle]"
             )
         };
@@ -341,7 +580,7 @@ observe: [front_mid_end_angle]"
         let s = scene(
             "chain: {beads: 5}
 effects: {bonds: {k_bond: 1000}, friction: isotropic}
-run: {duration: 1.0, dt: 0.01}",
+run: {duration: 1.0, dt: 0.01, integrator: explicit}",
         );
         assert!(
             matches!(Integrator::new(&s), Err(SimulateError::SceneValue(m)) if m.contains("bonds"))
@@ -350,13 +589,18 @@ run: {duration: 1.0, dt: 0.01}",
 
     #[test]
     fn two_and_three_bead_chains_run_with_every_effect() {
-        for beads in [2, 3] {
+        for (beads, kind) in [
+            (2, "explicit"),
+            (3, "explicit"),
+            (2, "implicit"),
+            (3, "implicit"),
+        ] {
             let s = scene(&format!(
                 "chain: {{beads: {beads}, head: [1.5, 0.05], heading_deg: 180}}
 effects: {{bonds: {{}}, bending: {{kappa_b: 10}}, propulsion: {{active_force: 1}},
           obstacle: {{v_trap: {{angle_deg: 90}}}}, self_avoidance: {{}}, thermal_noise: {{kT: 0.001}},
           friction: {{anisotropic: {{parallel: 1, perpendicular: 2}}}}}}
-run: {{duration: 5.0}}
+run: {{duration: 5.0, integrator: {kind}}}
 seed: 3
 observe: [trajectories: {{frames: 4}}, front_mid_end_angle, head_force, contact_times]"
             ));
@@ -380,7 +624,7 @@ observe: [trajectories: {{frames: 4}}, front_mid_end_angle, head_force, contact_
                     .is_some()
             );
             let h = o.head_force.as_ref().unwrap();
-            assert!(h.fx.last().copied().unwrap() > 0.5 * beads as f64);
+            assert!(h.fx.last().copied().unwrap() > 0.5 * beads as f64, "{kind}");
         }
     }
 
@@ -397,17 +641,19 @@ seed: {seed}
 observe: [trajectories: {{frames: 3}}]"
             )
         };
-        let frames = |seed| {
-            run_scene(&scene(&text(seed)))
-                .unwrap()
-                .observations
-                .trajectories
-                .unwrap()
-                .frames
-        };
-        let a = frames(11);
-        assert_eq!(a, frames(11));
-        assert_ne!(a, frames(12));
+        for kind in ["explicit", "implicit"] {
+            let frames = |seed| {
+                run_scene(&with(&text(seed), kind))
+                    .unwrap()
+                    .observations
+                    .trajectories
+                    .unwrap()
+                    .frames
+            };
+            let a = frames(11);
+            assert_eq!(a, frames(11), "{kind}");
+            assert_ne!(a, frames(12), "{kind}");
+        }
     }
 
     #[test]
@@ -415,26 +661,29 @@ observe: [trajectories: {{frames: 3}}]"
         // Independent check of the noise amplitude: without forces each coordinate has variance
         // 2kT t/γ (Einstein relation). 400 beads × 2 coordinates; the sample variance of 800
         // Gaussians has relative standard error √(2/800) = 5 %, so 20 % is a 4σ bound.
-        let s = scene(
-            "chain: {beads: 400}
+        for kind in ["explicit", "implicit"] {
+            let s = with(
+                "chain: {beads: 400}
 effects: {thermal_noise: {kT: 0.3}, friction: {isotropic: {gamma: 2.0}}}
 run: {duration: 5.0, dt: 0.05}
 seed: 5",
-        );
-        let mut it = Integrator::new(&s).unwrap();
-        let start = it.positions().to_vec();
-        it.run(&s).unwrap();
-        let var: f64 = start
-            .iter()
-            .zip(it.positions())
-            .map(|(a, b)| (b - a).norm_squared())
-            .sum::<f64>()
-            / (2.0 * 400.0);
-        let expected = 2.0 * 0.3 * 5.0 / 2.0;
-        assert!(
-            (var - expected).abs() < 0.2 * expected,
-            "{var} vs {expected}"
-        );
+                kind,
+            );
+            let mut it = Integrator::new(&s).unwrap();
+            let start = it.positions().to_vec();
+            it.run(&s).unwrap();
+            let var: f64 = start
+                .iter()
+                .zip(it.positions())
+                .map(|(a, b)| (b - a).norm_squared())
+                .sum::<f64>()
+                / (2.0 * 400.0);
+            let expected = 2.0 * 0.3 * 5.0 / 2.0;
+            assert!(
+                (var - expected).abs() < 0.2 * expected,
+                "{kind}: {var} vs {expected}"
+            );
+        }
     }
 
     #[test]

@@ -4,7 +4,9 @@
 //! harmonic bonds, with a harmonic bending potential `U_b = κ_b/2 Σ_{j=2}^{N-1} (θ_j − π)²`, an
 //! active force `F_a` on each bead along the local chain tangent, and steric WCA repulsion from
 //! a V-shaped obstacle; the dynamics is overdamped Langevin, `γ dx/dt = F (+ noise)`, integrated
-//! by Euler–Maruyama. The continuum mapping is `B ≈ σκ_b/2`, `f ≈ 2F_a/σ`, so the analytic
+//! by default implicitly ([`implicit`]: bonds, bending and contacts linearly implicit with a
+//! banded solve, adaptive steps from an error tolerance), or by explicit Euler–Maruyama, the
+//! reference (`run.integrator: explicit`). The continuum mapping is `B ≈ σκ_b/2`, `f ≈ 2F_a/σ`, so the analytic
 //! critical length is `L_c = (Γ_c·B/f)^{1/3}` (Γ_c ≈ 30.5722 passed in by the caller).
 //!
 //! Every simulation is a [`scene::Scene`]: a YAML value naming the effects it includes and the
@@ -13,7 +15,9 @@
 //! nothing, and [`observables`] computes only what is asked for.
 
 pub mod accuracy;
+pub mod banded;
 pub mod effects;
+pub mod implicit;
 pub mod integrator;
 pub mod observables;
 pub mod runs;
@@ -48,26 +52,70 @@ pub enum SimulateError {
     /// The state became non-finite: the time step is too large for the forces present.
     #[error("simulation blew up at step {step} (t = {time}): non-finite bead position; dt = {dt}")]
     NonFinite { step: u64, time: f64, dt: f64 },
+    /// The implicit integrator could not meet its tolerance with any step above the floor.
+    #[error(
+        "implicit step size fell to {dt:e} at t = {time} without meeting the tolerance \
+         (run.tolerance too small, or an explicit effect too stiff)"
+    )]
+    StepSizeUnderflow { time: f64, dt: f64 },
+    /// The linear system of a fixed implicit step (thermal noise) was singular.
+    #[error("singular implicit system at t = {time} (dt = {dt}); try a smaller run.dt")]
+    SingularStep { time: f64, dt: f64 },
 }
 
 /// Result of [`run_scene`]: observables plus cost figures for the CLI summary.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneOutput {
+    /// `implicit` or `explicit`.
+    pub integrator: String,
     /// Names of the effects that were assembled, in application order.
     pub effects: Vec<String>,
     pub beads: usize,
+    /// Accepted steps.
     pub steps: u64,
-    /// Time step used and the stability bound it was derived from.
+    /// The fixed time step, or for an adaptive implicit run the mean step (duration/steps).
     pub dt: f64,
+    /// The explicit integrator's stability bound for this scene (for comparison: the implicit
+    /// integrator is not limited by it).
     pub dt_stability_bound: f64,
     /// Effect whose stiffness dominates the bound.
     pub stiffest_effect: String,
+    /// Steps the explicit integrator would take at its default margin (`duration/(margin ×
+    /// bound)`, rounded up); equals `steps` for an explicit run at the default margin.
+    pub explicit_steps: f64,
+    /// Implicit runs: the tolerance (adaptive only), rejected attempts, step-size range.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rejected_steps: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_min: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_max: Option<f64>,
     pub observations: Observations,
     pub wall_time_s: f64,
     pub bead_steps_per_s: f64,
 }
 
 /// Runs one scene from start to end and returns its observables and timing.
+///
+/// ```
+/// use buckle::simulate::{Scene, run_scene};
+/// // A 41-bead chain glides at v = F_a/γ = 0.5 for 10 time units (implicit by default).
+/// let scene = Scene::from_yaml(
+///     "chain: {beads: 41}
+/// effects: {bonds: {}, bending: {kappa_b: 100}, propulsion: {active_force: 1},
+///           friction: {isotropic: {gamma: 2}}}
+/// run: {duration: 10}
+/// observe: [trajectories: {frames: 2}]",
+/// )
+/// .unwrap();
+/// let out = run_scene(&scene).unwrap();
+/// let head = out.observations.trajectories.unwrap().frames[1][0];
+/// assert!((head[0] - 5.0).abs() < 1e-9);
+/// // The explicit reference would need tens of thousands of steps (bending sets its bound).
+/// assert!(out.explicit_steps > 100.0 * out.steps as f64);
+/// ```
 pub fn run_scene(scene: &Scene) -> Result<SceneOutput, SimulateError> {
     let mut integrator = Integrator::new(scene)?;
     let start = Instant::now();
@@ -75,7 +123,15 @@ pub fn run_scene(scene: &Scene) -> Result<SceneOutput, SimulateError> {
     let wall_time_s = start.elapsed().as_secs_f64();
     let steps = integrator.steps_taken();
     let bead_steps = steps as f64 * scene.chain.beads as f64;
+    let bound = integrator.stability_bound();
+    let explicit_steps = if bound.is_finite() {
+        (scene.run.duration / (scene.run.stability_margin * bound)).ceil()
+    } else {
+        scene.run.samples as f64
+    };
+    let stats = integrator.implicit_stats();
     Ok(SceneOutput {
+        integrator: integrator.kind().name().to_string(),
         effects: integrator
             .effect_names()
             .iter()
@@ -84,8 +140,13 @@ pub fn run_scene(scene: &Scene) -> Result<SceneOutput, SimulateError> {
         beads: scene.chain.beads,
         steps,
         dt: integrator.dt(),
-        dt_stability_bound: integrator.stability_bound(),
+        dt_stability_bound: bound,
         stiffest_effect: integrator.stiffest_effect().to_string(),
+        explicit_steps,
+        tolerance: integrator.tolerance(),
+        rejected_steps: stats.map(|s| s.rejected),
+        dt_min: stats.map(|s| s.dt_min).filter(|v| v.is_finite()),
+        dt_max: stats.map(|s| s.dt_max).filter(|_| steps > 0),
         observations,
         wall_time_s,
         bead_steps_per_s: if wall_time_s > 0.0 {

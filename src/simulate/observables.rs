@@ -66,38 +66,76 @@ pub struct Observations {
     pub head_force: Option<HeadForce>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_times: Option<ContactTimes>,
+    /// Distance of the head from the trap's apex (σ).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub head_apex_distance: Option<TimeSeries>,
 }
 
-/// Collects the requested observables at their sample steps.
+/// A moment at which observables are recorded: `fraction` of the run's duration
+/// (`m/samples` for time series, `k/(frames − 1)` for trajectory frames; equal fractions are
+/// one point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SamplePoint {
+    pub fraction: f64,
+    pub series: bool,
+    pub frame: bool,
+}
+
+impl SamplePoint {
+    /// The step of a fixed-step run of `total` steps closest to this point.
+    pub fn step(&self, total: u64) -> u64 {
+        (self.fraction * total as f64).round() as u64
+    }
+}
+
+/// Collects the requested observables at their sample points.
 pub struct Recorder {
-    /// Union of all sample steps, sorted and unique.
-    steps: Vec<u64>,
-    series_steps: Vec<u64>,
-    frame_steps: Vec<u64>,
+    points: Vec<SamplePoint>,
     trap: Option<VTrap>,
     want_head_force: bool,
+    last_series_time: Option<f64>,
+    last_frame_time: Option<f64>,
     out: Observations,
 }
 
-fn even_steps(total: u64, intervals: u64) -> Vec<u64> {
-    let mut v: Vec<u64> = (0..=intervals)
-        .map(|m| ((m as f64 / intervals as f64) * total as f64).round() as u64)
-        .collect();
-    v.dedup();
-    v
+/// The union of `0..=a` over `a` and `0..=b` over `b` as sorted fractions, merged where
+/// equal as rationals (exactly, by cross-multiplication), with the list each came from.
+fn merge_fractions(a: Option<u64>, b: Option<u64>) -> Vec<(f64, bool, bool)> {
+    let mut v: Vec<(u64, u64, bool, bool)> = Vec::new();
+    if let Some(a) = a {
+        v.extend((0..=a).map(|m| (m, a, true, false)));
+    }
+    if let Some(b) = b {
+        v.extend((0..=b).map(|k| (k, b, false, true)));
+    }
+    // Sort by m/d exactly: compare m₁d₂ with m₂d₁.
+    v.sort_by(|x, y| (u128::from(x.0) * u128::from(y.1)).cmp(&(u128::from(y.0) * u128::from(x.1))));
+    let mut out: Vec<(u64, u64, bool, bool)> = Vec::with_capacity(v.len());
+    for p in v {
+        match out.last_mut() {
+            Some(q) if u128::from(q.0) * u128::from(p.1) == u128::from(p.0) * u128::from(q.1) => {
+                q.2 |= p.2;
+                q.3 |= p.3;
+            }
+            _ => out.push(p),
+        }
+    }
+    out.into_iter()
+        .map(|(m, d, s, f)| (m as f64 / d as f64, s, f))
+        .collect()
 }
 
 impl Recorder {
-    pub fn new(scene: &Scene, total_steps: u64) -> Result<Self, SimulateError> {
+    pub fn new(scene: &Scene) -> Result<Self, SimulateError> {
         let mut out = Observations::default();
-        let mut frame_steps = Vec::new();
+        let mut frames = None;
         let mut series = false;
         let mut want_head_force = false;
         let mut need_trap = false;
         for o in &scene.observe {
             match o {
-                ObservableSpec::Trajectories { frames } => {
-                    frame_steps = even_steps(total_steps, (*frames as u64).saturating_sub(1));
+                ObservableSpec::Trajectories { frames: f } => {
+                    frames = Some((*f as u64).saturating_sub(1).max(1));
                     out.trajectories = Some(Trajectories::default());
                 }
                 ObservableSpec::FrontMidEndAngle => {
@@ -109,6 +147,11 @@ impl Recorder {
                     want_head_force = true;
                     need_trap = true;
                     out.head_force = Some(HeadForce::default());
+                }
+                ObservableSpec::HeadApexDistance => {
+                    series = true;
+                    need_trap = true;
+                    out.head_apex_distance = Some(TimeSeries::default());
                 }
                 ObservableSpec::ContactTimes => {
                     need_trap = true;
@@ -124,44 +167,41 @@ impl Recorder {
                 Some(ObstacleSpec::VTrap(v)) => Some(VTrap::new(v, scene.chain.sigma, 1.0)),
                 None => {
                     return Err(SimulateError::SceneValue(
-                        "observe: head_force and contact_times need an obstacle effect".into(),
+                        "observe: head_force, head_apex_distance and contact_times need an obstacle \
+                         effect".into(),
                     ));
                 }
             }
         } else {
             None
         };
-        let series_steps = if series {
-            even_steps(total_steps, scene.run.samples as u64)
-        } else {
-            Vec::new()
-        };
-        let mut steps: Vec<u64> = series_steps.iter().chain(&frame_steps).copied().collect();
-        steps.sort_unstable();
-        steps.dedup();
+        let series = series.then_some(scene.run.samples as u64);
+        let points = merge_fractions(series, frames)
+            .into_iter()
+            .map(|(fraction, series, frame)| SamplePoint {
+                fraction,
+                series,
+                frame,
+            })
+            .collect();
         Ok(Self {
-            steps,
-            series_steps,
-            frame_steps,
+            points,
             trap,
             want_head_force,
+            last_series_time: None,
+            last_frame_time: None,
             out,
         })
+    }
+
+    /// The sample points in time order (the first at 0, the last at the end if any).
+    pub fn points(&self) -> &[SamplePoint] {
+        &self.points
     }
 
     /// Whether an observer needs to look at every step (contact times).
     pub fn needs_every_step(&self) -> bool {
         self.out.contact_times.is_some()
-    }
-
-    pub fn wants(&self, step: u64) -> bool {
-        self.steps.binary_search(&step).is_ok()
-    }
-
-    /// The first sample step strictly after `step`.
-    pub fn next_sample_after(&self, step: u64) -> Option<u64> {
-        let i = self.steps.partition_point(|&s| s <= step);
-        self.steps.get(i).copied()
     }
 
     /// Per-step hook (contact times).
@@ -176,12 +216,19 @@ impl Recorder {
         }
     }
 
-    /// Records whatever is due at `step`.
-    pub fn sample(&mut self, step: u64, time: f64, positions: &[Vec2]) {
-        if step == 0 {
-            self.after_step(time, positions);
+    /// The initial state (time 0): contact check and the first sample point.
+    pub fn start(&mut self, positions: &[Vec2]) {
+        self.after_step(0.0, positions);
+        if let Some(p) = self.points.first().copied().filter(|p| p.fraction == 0.0) {
+            self.record(&p, 0.0, positions);
         }
-        if self.series_steps.binary_search(&step).is_ok() {
+    }
+
+    /// Records point `p` at `time`. A fixed-step run may reach two points at one step; the
+    /// second is then skipped (the same state is not recorded twice).
+    pub fn record(&mut self, p: &SamplePoint, time: f64, positions: &[Vec2]) {
+        if p.series && self.last_series_time != Some(time) {
+            self.last_series_time = Some(time);
             if let Some(s) = self.out.front_mid_end_angle.as_mut() {
                 s.time.push(time);
                 s.value.push(front_mid_end_angle_deg(positions));
@@ -194,10 +241,18 @@ impl Recorder {
                 h.fx.push(f.x);
                 h.fy.push(f.y);
             }
+            if let (Some(d), Some(trap)) =
+                (self.out.head_apex_distance.as_mut(), self.trap.as_ref())
+            {
+                d.time.push(time);
+                d.value.push((positions[0] - trap.apex()).norm());
+            }
         }
-        if self.frame_steps.binary_search(&step).is_ok()
+        if p.frame
+            && self.last_frame_time != Some(time)
             && let Some(t) = self.out.trajectories.as_mut()
         {
+            self.last_frame_time = Some(time);
             t.time.push(time);
             t.frames
                 .push(positions.iter().map(|x| [x.x, x.y]).collect());
@@ -243,8 +298,28 @@ mod tests {
     }
 
     #[test]
-    fn even_steps_include_both_ends() {
-        assert_eq!(even_steps(10, 2), vec![0, 5, 10]);
-        assert_eq!(even_steps(3, 10), vec![0, 1, 2, 3]);
+    fn sample_points_merge_equal_fractions_and_include_both_ends() {
+        // Series every 1/4, frames every 1/2: 0, 1/4, 1/2 (both), 3/4, 1 (both).
+        let v = merge_fractions(Some(4), Some(2));
+        let flags: Vec<(f64, bool, bool)> = v;
+        assert_eq!(
+            flags,
+            vec![
+                (0.0, true, true),
+                (0.25, true, false),
+                (0.5, true, true),
+                (0.75, true, false),
+                (1.0, true, true)
+            ]
+        );
+        // A fixed-step run of 3 steps maps 10 intervals onto steps 0..=3.
+        let p = |fraction| SamplePoint {
+            fraction,
+            series: true,
+            frame: false,
+        };
+        assert_eq!(p(0.5).step(10), 5);
+        assert_eq!(p(0.1).step(3), 0);
+        assert_eq!(p(1.0).step(3), 3);
     }
 }

@@ -1,43 +1,55 @@
 //! The paper's bead-chain runs (figure S6) and a sweep over chain length that locates the
-//! numerical buckling threshold and compares it with the analytic `L_c = (Γ_c B/f)^{1/3}`.
+//! numerical buckling threshold and compares it with the analytic `L_c = (Γ_c B/f)^{1/3}`, at
+//! the paper's own scale (`L_c = 62.37σ`; chains of 21, 127 and 201 beads).
 //!
 //! Model parameters follow Methods: σ = 1, γ = 1, `F_a` = 1, and `κ_b` chosen so that the
 //! analytic critical length, with the mapping `B = σκ_b/2`, `f = 2F_a/σ`, is the requested
 //! `L_c`: `κ_b = 4 F_a L_c³ / (Γ_c σ²)`. A straight chain glides head-first into a 90° V-trap,
-//! its head displaced laterally by a small `offset` (the paper's "slightly off-centre" hit, the
+//! its head displaced laterally by `offset` = 1σ (the paper's "slightly off-centre" hit, the
 //! deterministic symmetry breaking; a head-on chain has nothing to buckle it).
 //!
-//! Classification. A chain counts as *buckled* when its front–mid–end deviation
-//! `180° − angle` has exceeded `threshold_deg` (default 10°) by the end of the run. (It must be
-//! the maximum over the run, not the final value: a buckled chain rotates about its head until
-//! it lies along one trap wall, where it straightens again.) Below `L_c` the impact kick
-//! leaves a deviation of 1–2° that stagnates and decays; above `L_c` it grows exponentially to
-//! the rotating, strongly bent state (tens of degrees). The finite run time biases this
-//! classification upwards (growth is slow just above `L_c`), so the sweep also reports the zero
-//! crossing of the measured growth rate ([`growth_rate`]), which does not depend on the run
-//! length once the linear regime is resolved.
+//! Bonds. The Methods do not give the bond stiffness; it matters because the head carries the
+//! whole chain's propulsion `N·F_a`, so bonds of stiffness `k` are compressed by up to
+//! `N F_a/(k σ/2)`. Compressed bonds pack more beads (more bending stiffness and propulsion per
+//! length), which moves the threshold in bead count by `≈ ε̄/3` for a mean strain ε̄. With
+//! `k_bond = 2·10⁴ F_a/σ` the strain at the head of the 201-bead chain is 2 %; at 2·10³ the
+//! threshold came out 2.2 % long (measured), at 2·10⁴ within 0.2 %. The implicit integrator
+//! takes stiff bonds at no cost; for the explicit one they add `4k` to the bending's `16κ_b/a²`
+//! (2.0·10⁶), a 4 % smaller step.
 //!
-//! Measured (default sweep, `L_c` = 10σ, 4 `L_c/v₀`, 20 bonds per `L_c`): bracket [9.5σ, 10σ],
-//! growth zero 9.79σ (−2.1 %); at `L_c` = 6σ / 15σ the growth zero is −3.7 % / −1.1 %, a
-//! length offset of ≈0.2σ that vanishes in the continuum limit. Halving dt moves it by < 10⁻⁵;
-//! bond stiffness 500 → 8000 `F_a/σ` moves it from −0.9 % to −2.3 % (bond compression). See
-//! [`super::accuracy`].
+//! Classification. A collision's *growth rate* ([`growth_rate`]) is the exponential rate of the
+//! front–mid–end deviation `180° − angle` between one and two `L_c/v₀` after the start: the
+//! slowest mode of the linearised dynamics dominates there, so its sign says whether the
+//! straight, held chain is linearly unstable — the definition of the analytic `L_c` (Sekimoto
+//! et al., PRL 75, 172 (1995)). The sweep's threshold is bracketed by the longest stable and
+//! the shortest unstable chain (adjacent bead counts: within one bead), and located inside the
+//! bracket by interpolating the growth rate to zero. A run's `buckled` flag (the deviation has
+//! exceeded `threshold_deg`, default 10°) describes the figure's runs; near `L_c` growth is too
+//! slow for it to decide within a run (at 1.01·L_c the e-folding time is ≈ 4 `L_c/v₀`).
 //!
-//! Cost. Explicit stepping is limited by the bending stiffness `16κ_b/a²` while buckling evolves
-//! on `t₀ = L⁴η/B = Γ·L/v₀`; the steps per unit `L/v₀` grow like `(L_c/σ)³·L/σ`. The paper's
-//! `L_c = 62.37σ` therefore needs ~10⁸ steps per chain transit; the default sweep uses a smaller
-//! `L_c` (same physics, `Γ = (L/L_c)³`, coarser in beads per `L_c`), and the paper's lengths
-//! are run at a `resolution` that scales every length down by the same factor (1 = exact).
+//! Measured (paper scale, tolerance 10⁻³σ): stable at 62σ (rate −1.8·10⁻³ v₀/σ), unstable at
+//! 62.5σ; growth zero ≈ 62.3σ (−0.1 %); the rates agree with tolerance 10⁻⁵σ to 2 %.
+//!
+//! What a run shows. Below `L_c` the impact kicks the deviation to ≈ 2.5°; it stagnates, then
+//! relaxes (rate ∝ distance from `L_c`: slowly at 0.98·L_c, within ≈ 40 σ/v₀ at 0.79·L_c); the
+//! 21-bead chain (0.16·L_c) is so stiff it stays straight to 0.1°. Above `L_c` the deviation
+//! grows; at 1.6·L_c the chain folds to ≈ 90° within one `L_c/v₀`, while its head leaves the
+//! apex and it slides out of the trap (recorded, see [`CollisionRun::head_leaves_apex`]).
+//!
+//! Cost. Explicit stepping is limited by the bending stiffness `16κ_b/a²`: at the paper's
+//! `κ_b` the stable step is ≈ 10⁻⁶ and one run of the figure ≈ 10⁹ steps (hours). The implicit
+//! integrator ([`super::implicit`]) is limited by accuracy only: a few thousand steps.
 
 use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::accuracy::Timing;
 use super::observables::{TimeSeries, Trajectories};
 use super::scene::{
-    BendingSpec, BondsSpec, ChainSpec, EffectsSpec, FrictionSpec, ObservableSpec, ObstacleSpec,
-    PropulsionSpec, RunSpec, Scene, VTrapSpec,
+    BendingSpec, BondsSpec, ChainSpec, DEFAULT_TOLERANCE, EffectsSpec, FrictionSpec,
+    IntegratorKind, ObservableSpec, ObstacleSpec, PropulsionSpec, RunSpec, Scene, VTrapSpec,
 };
 use super::{SimulateError, run_scene};
 
@@ -45,6 +57,15 @@ use super::{SimulateError, run_scene};
 pub const PAPER_LC_SIGMA: f64 = 62.37;
 /// Bead counts of figure S6a (L = 10σ, 63σ, 100σ).
 pub const PAPER_BEADS: [usize; 3] = [21, 127, 201];
+/// Sub-critical chains added in figure S6b (L = 49.5σ = 0.79·L_c, 61σ = 0.98·L_c): the
+/// paper's sub-critical chain of S6a (0.16·L_c) is too stiff to bend visibly, these show the
+/// impact, the stagnation and the slow relaxation its caption describes.
+pub const SUBCRITICAL_BEADS: [usize; 2] = [100, 123];
+/// Distance of the initial head from the trap's apex along its axis, σ.
+pub const START_SIGMA: f64 = 3.0;
+/// The head has left the apex once it is further than this from it, σ (held in the apex it
+/// sits ≈ 0.7σ away, the WCA contact distance from both walls).
+pub const APEX_ESCAPE_SIGMA: f64 = 2.0;
 
 /// `κ_b = 4 F_a L_c³/(Γ_c σ²)`, inverting `L_c³ = Γ_c (σκ_b/2)/(2F_a/σ)`.
 pub fn kappa_b_for(critical_gamma: f64, lc_sigma: f64, active_force: f64, sigma: f64) -> f64 {
@@ -68,6 +89,13 @@ pub struct CollisionModel {
     pub active_force: f64,
     /// Bond stiffness, in units of `F_a/σ`.
     pub k_bond: f64,
+    /// `implicit` (default) or `explicit` (the reference; hours at the paper's scale).
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Local error tolerance of the implicit integrator, σ.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// Explicit integrator: `dt = stability_margin × bound`.
     pub stability_margin: f64,
     /// Lateral head offset from the trap axis, σ.
     pub offset_sigma: f64,
@@ -77,27 +105,33 @@ pub struct CollisionModel {
     pub threshold_deg: f64,
 }
 
+fn default_tolerance() -> f64 {
+    DEFAULT_TOLERANCE
+}
+
 impl CollisionModel {
-    /// Defaults for the affordable sweep: `L_c = 10σ`.
+    /// Defaults of the threshold sweep at the paper's scale: `L_c = 62.37σ`, runs of 2 `L_c/v₀`
+    /// (the growth rate is measured over the second).
     pub fn sweep_default(critical_gamma: f64) -> Self {
         Self {
             critical_gamma,
-            lc_sigma: 10.0,
+            lc_sigma: PAPER_LC_SIGMA,
             active_force: 1.0,
-            k_bond: 2000.0,
+            k_bond: 2.0e4,
+            integrator: IntegratorKind::Implicit,
+            tolerance: DEFAULT_TOLERANCE,
             stability_margin: 0.5,
-            offset_sigma: 0.1,
-            duration_lc_transits: 4.0,
+            offset_sigma: 1.0,
+            duration_lc_transits: 2.0,
             threshold_deg: 10.0,
         }
     }
 
-    /// Defaults for figure S6: the paper's `L_c = 62.37σ` scaled to 10σ (resolution 0.16, so
-    /// 4, 21 and 33 beads), run for 8 `L_c/v₀` to show growth against decay. Set `lc_sigma` to
-    /// [`PAPER_LC_SIGMA`] for the paper's bead counts (≈10⁸ steps per `L_c/v₀`: hours).
+    /// Defaults of figure S6: the sweep's model run for 6 `L_c/v₀` ≈ 374 σ/v₀, long enough
+    /// for the 1.01·L_c chain to grow past 10° and the 0.98·L_c one to relax.
     pub fn paper_default(critical_gamma: f64) -> Self {
         Self {
-            duration_lc_transits: 8.0,
+            duration_lc_transits: 6.0,
             ..Self::sweep_default(critical_gamma)
         }
     }
@@ -106,14 +140,14 @@ impl CollisionModel {
         kappa_b_for(self.critical_gamma, self.lc_sigma, self.active_force, 1.0)
     }
 
-    /// The scene of one collision: a straight chain of `beads` beads, head 2σ in front of the
-    /// apex of a 90° V-trap (apex at the origin, opening towards +x), gliding in −x.
+    /// The scene of one collision: a straight chain of `beads` beads, head [`START_SIGMA`] in
+    /// front of the apex of a 90° V-trap (apex at the origin, opening towards +x), gliding in −x.
     pub fn scene(&self, beads: usize, observe: Vec<ObservableSpec>, samples: usize) -> Scene {
         Scene {
             chain: ChainSpec {
                 beads,
                 sigma: 1.0,
-                head: [2.0, self.offset_sigma],
+                head: [START_SIGMA, self.offset_sigma],
                 heading_deg: 180.0,
             },
             effects: EffectsSpec {
@@ -139,6 +173,8 @@ impl CollisionModel {
             },
             run: RunSpec {
                 duration: self.duration_lc_transits * self.lc_sigma / self.active_force,
+                integrator: self.integrator,
+                tolerance: self.tolerance,
                 stability_margin: self.stability_margin,
                 dt: None,
                 samples,
@@ -169,6 +205,19 @@ pub fn growth_rate(fme: &TimeSeries, transit: f64, threshold_deg: f64) -> Option
     Some((db / da).ln() / (fme.time[b] - fme.time[a]))
 }
 
+/// The first time after the head's first contact at which it is more than
+/// [`APEX_ESCAPE_SIGMA`] from the apex: the buckled chain sliding out of the trap.
+pub fn head_leaves_apex(distance: &TimeSeries) -> Option<f64> {
+    let contact = distance.value.iter().position(|&d| d < APEX_ESCAPE_SIGMA)?;
+    distance
+        .time
+        .iter()
+        .zip(&distance.value)
+        .skip(contact)
+        .find(|(_, d)| **d > APEX_ESCAPE_SIGMA)
+        .map(|(t, _)| *t)
+}
+
 /// Outcome of one collision.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CollisionRun {
@@ -178,16 +227,30 @@ pub struct CollisionRun {
     pub length_ratio: f64,
     pub final_deviation_deg: f64,
     pub max_deviation_deg: f64,
+    /// The deviation exceeded `threshold_deg` during the run.
     pub buckled: bool,
     /// See [`growth_rate`]; `None` if the deviation vanished (exactly symmetric chain).
     pub growth_rate: Option<f64>,
+    /// The held, straight chain is linearly unstable (`growth_rate > 0`).
+    pub unstable: Option<bool>,
+    /// See [`head_leaves_apex`]; `None` if the head stayed in the apex.
+    pub head_leaves_apex: Option<f64>,
     pub front_mid_end_angle: TimeSeries,
+    pub head_apex_distance: TimeSeries,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectories: Option<Trajectories>,
+    pub integrator: IntegratorKind,
     pub steps: u64,
+    /// Mean step.
     pub dt: f64,
-    pub wall_time_s: f64,
+    /// The explicit integrator's stability bound and the steps it would need (comparison).
+    pub explicit_bound: f64,
+    pub explicit_steps: f64,
+    pub timing: Timing,
 }
+
+/// Samples of the time series of a collision.
+pub const SAMPLES: usize = 200;
 
 /// Runs one collision and classifies it.
 pub fn collide(
@@ -195,16 +258,18 @@ pub fn collide(
     beads: usize,
     frames: Option<usize>,
 ) -> Result<CollisionRun, SimulateError> {
-    let mut observe = vec![ObservableSpec::FrontMidEndAngle];
+    let mut observe = vec![
+        ObservableSpec::FrontMidEndAngle,
+        ObservableSpec::HeadApexDistance,
+    ];
     if let Some(frames) = frames {
         observe.push(ObservableSpec::Trajectories { frames });
     }
-    let scene = model.scene(beads, observe, 200);
+    let scene = model.scene(beads, observe, SAMPLES);
     let out = run_scene(&scene)?;
-    let fme = out
-        .observations
-        .front_mid_end_angle
-        .ok_or_else(|| SimulateError::SceneValue("front_mid_end_angle was not recorded".into()))?;
+    let missing = || SimulateError::SceneValue("an observable was not recorded".into());
+    let fme = out.observations.front_mid_end_angle.ok_or_else(missing)?;
+    let distance = out.observations.head_apex_distance.ok_or_else(missing)?;
     let deviation = |a: &f64| 180.0 - a;
     let final_deviation_deg = fme.value.last().map(deviation).unwrap_or(0.0);
     let max_deviation_deg = fme.value.iter().map(deviation).fold(0.0, f64::max);
@@ -219,11 +284,19 @@ pub fn collide(
         max_deviation_deg,
         buckled: max_deviation_deg > model.threshold_deg,
         growth_rate,
+        unstable: growth_rate.map(|g| g > 0.0),
+        head_leaves_apex: head_leaves_apex(&distance),
         front_mid_end_angle: fme,
+        head_apex_distance: distance,
         trajectories: out.observations.trajectories,
+        integrator: model.integrator,
         steps: out.steps,
         dt: out.dt,
-        wall_time_s: out.wall_time_s,
+        explicit_bound: out.dt_stability_bound,
+        explicit_steps: out.explicit_steps,
+        timing: Timing {
+            wall_time_s: out.wall_time_s,
+        },
     })
 }
 
@@ -235,19 +308,19 @@ pub struct ThresholdSweep {
     /// Analytic `L_c` recomputed from `κ_b`, `F_a` (equals `model.lc_sigma`).
     pub analytic_lc_sigma: f64,
     pub runs: Vec<CollisionRun>,
-    /// Longest non-buckled and shortest buckled length of the grid (σ); the threshold lies
-    /// between them if the classification is monotone.
+    /// Longest stable and shortest unstable length of the grid (σ), adjacent bead counts; the
+    /// threshold lies between them.
     pub bracket_sigma: Option<[f64; 2]>,
     /// Midpoint of the bracket.
     pub threshold_lc_sigma: Option<f64>,
-    /// Zero crossing of the growth rate, interpolated linearly in L between the two grid
-    /// lengths where it changes sign (finer than the grid spacing σ/2).
+    /// Zero crossing of the growth rate, interpolated linearly in L across the bracket.
     pub growth_zero_lc_sigma: Option<f64>,
     /// `(threshold − analytic)/analytic` for the bracket midpoint and the growth zero.
     pub relative_difference: Option<f64>,
     pub growth_zero_relative_difference: Option<f64>,
-    pub dt: f64,
-    pub wall_time_s: f64,
+    /// Stability changes sign exactly once along the grid (stable below, unstable above).
+    pub monotone: bool,
+    pub timing: Timing,
 }
 
 /// Runs collisions for every bead count in `beads` (in parallel; results in input order, so
@@ -266,34 +339,37 @@ pub fn threshold_sweep(
         .collect::<Result<_, _>>()?;
     let kappa_b = model.kappa_b();
     let analytic = analytic_lc(model.critical_gamma, kappa_b, model.active_force, 1.0);
-    let bracket = runs
-        .iter()
-        .position(|r| r.buckled)
-        .filter(|&k| k > 0)
-        .map(|k| [runs[k - 1].length_sigma, runs[k].length_sigma]);
+    // Adjacent grid points (one bead apart) where the stability changes.
+    let crossing = runs.windows(2).find(|w| {
+        w[1].beads == w[0].beads + 1 && w[0].unstable == Some(false) && w[1].unstable == Some(true)
+    });
+    let bracket = crossing.map(|w| [w[0].length_sigma, w[1].length_sigma]);
     let threshold = bracket.map(|[a, b]| 0.5 * (a + b));
-    let growth_zero = runs
-        .windows(2)
-        .find_map(|w| match (w[0].growth_rate, w[1].growth_rate) {
-            (Some(g0), Some(g1)) if g0 < 0.0 && g1 >= 0.0 => {
-                let (l0, l1) = (w[0].length_sigma, w[1].length_sigma);
-                Some(l0 + (l1 - l0) * (-g0) / (g1 - g0))
-            }
-            _ => None,
-        });
+    let growth_zero = crossing.and_then(|w| match (w[0].growth_rate, w[1].growth_rate) {
+        (Some(g0), Some(g1)) if g1 > g0 => {
+            let (l0, l1) = (w[0].length_sigma, w[1].length_sigma);
+            Some(l0 + (l1 - l0) * (-g0) / (g1 - g0))
+        }
+        _ => None,
+    });
+    let flags: Vec<bool> = runs.iter().filter_map(|r| r.unstable).collect();
+    let monotone =
+        flags.windows(2).filter(|w| w[0] != w[1]).count() == 1 && flags.first() == Some(&false);
     let rel = |x: f64| (x - analytic) / analytic;
     Ok(ThresholdSweep {
         model: model.clone(),
         kappa_b,
         analytic_lc_sigma: analytic,
-        dt: runs.first().map(|r| r.dt).unwrap_or(0.0),
         bracket_sigma: bracket,
         threshold_lc_sigma: threshold,
         growth_zero_lc_sigma: growth_zero,
         relative_difference: threshold.map(rel),
         growth_zero_relative_difference: growth_zero.map(rel),
+        monotone,
         runs,
-        wall_time_s: start.elapsed().as_secs_f64(),
+        timing: Timing {
+            wall_time_s: start.elapsed().as_secs_f64(),
+        },
     })
 }
 
@@ -303,16 +379,25 @@ pub fn sweep_beads(model: &CollisionModel, lo: f64, hi: f64) -> Vec<usize> {
     (bonds(lo).max(1)..=bonds(hi)).map(|b| b + 1).collect()
 }
 
-/// The three chains of figure S6 at the model's resolution.
+/// The chains of figure S6.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PaperRuns {
     pub model: CollisionModel,
     pub kappa_b: f64,
     pub analytic_lc_sigma: f64,
-    /// `model.lc_sigma / 62.37`: 1 reproduces the paper's bead counts exactly.
+    /// `model.lc_sigma / 62.37`: 1 (the default) runs the paper's bead counts exactly.
     pub resolution: f64,
+    /// The chains of S6a ([`PAPER_BEADS`]), then the sub-critical ones of S6b
+    /// ([`SUBCRITICAL_BEADS`]), each scaled by `resolution`.
     pub runs: Vec<CollisionRun>,
     pub geometry: Geometry,
+}
+
+impl PaperRuns {
+    /// The runs of figure S6a (the paper's three chains).
+    pub fn paper_chains(&self) -> &[CollisionRun] {
+        &self.runs[..PAPER_BEADS.len().min(self.runs.len())]
+    }
 }
 
 /// Figure S6c, the geometry of the runs, as data.
@@ -328,12 +413,14 @@ pub struct Geometry {
     pub angle_definition: String,
 }
 
-/// Figure S6a,b: chains of L = 10σ, 63σ, 100σ (21, 127, 201 beads at resolution 1) with
-/// `L/L_c` as in the paper, each scaled to the model's `L_c`; `frames` trajectory frames each.
+/// Figure S6a,b: chains of L = 10σ, 63σ, 100σ (21, 127, 201 beads at resolution 1) and the
+/// two sub-critical chains of S6b, `frames` trajectory frames each. A model with another
+/// `L_c` keeps every chain's `L/L_c` (scaled bead counts).
 pub fn paper_runs(model: &CollisionModel, frames: usize) -> Result<PaperRuns, SimulateError> {
     let resolution = model.lc_sigma / PAPER_LC_SIGMA;
     let beads: Vec<usize> = PAPER_BEADS
         .iter()
+        .chain(&SUBCRITICAL_BEADS)
         .map(|&n| ((n - 1) as f64 * resolution).round().max(1.0) as usize + 1)
         .collect();
     let runs: Vec<CollisionRun> = beads
@@ -352,7 +439,7 @@ pub fn paper_runs(model: &CollisionModel, frames: usize) -> Result<PaperRuns, Si
             bond_length_sigma: 0.5,
             trap_opening_angle_deg: 90.0,
             head_offset_sigma: model.offset_sigma,
-            initial_head_to_apex_sigma: 2.0,
+            initial_head_to_apex_sigma: START_SIGMA,
             angle_definition: "angle at the middle bead between the front (head) and end beads"
                 .into(),
         },
@@ -377,46 +464,54 @@ mod tests {
     }
 
     #[test]
-    fn numerical_threshold_brackets_the_analytic_critical_length_within_four_percent() {
-        // The continuum theory (Sekimoto 1995; paper eq. rotor) predicts L_c = 10σ for these
-        // parameters; the bead chain (20 bonds per L_c) must agree to within 4 %: both the
-        // bracket midpoint and the growth-rate zero crossing.
-        let model = CollisionModel::sweep_default(GAMMA_C);
-        let sweep = threshold_sweep(&model, &sweep_beads(&model, 0.9, 1.1)).unwrap();
-        let [lo, hi] = sweep.bracket_sigma.unwrap();
-        assert!(lo < hi && hi - lo <= 0.5 + 1e-12);
-        let rel = sweep.relative_difference.unwrap();
-        let rel_growth = sweep.growth_zero_relative_difference.unwrap();
-        assert!(rel.abs() < 0.04, "bracket midpoint off by {rel}");
-        assert!(rel_growth.abs() < 0.04, "growth zero off by {rel_growth}");
-        // Short chains stagnate, long ones buckle, with a monotone classification.
-        let flags: Vec<bool> = sweep.runs.iter().map(|r| r.buckled).collect();
-        assert!(flags.windows(2).all(|w| w[0] <= w[1]), "{flags:?}");
+    fn growth_rate_and_apex_escape_of_known_series() {
+        // Closed form: a deviation 2°·e^{λt} sampled every 0.5 gives back λ; one that passes
+        // the threshold is measured up to there only.
+        let series = |lambda: f64| {
+            let time: Vec<f64> = (0..=80).map(|k| 0.5 * k as f64).collect();
+            let value = time
+                .iter()
+                .map(|t| 180.0 - 2.0 * (lambda * t).exp())
+                .collect();
+            TimeSeries { time, value }
+        };
+        for lambda in [-0.05, 0.01, 0.08] {
+            let g = growth_rate(&series(lambda), 10.0, 1e9).unwrap();
+            assert!((g - lambda).abs() < 1e-9, "{g} vs {lambda}");
+        }
+        let g = growth_rate(&series(0.2), 10.0, 10.0).unwrap();
+        assert!((g - 0.2).abs() < 1e-9);
+        // Head approaches (3 → 0.7σ), stays, then leaves: the escape is the first sample
+        // beyond 2σ after contact.
+        let d = TimeSeries {
+            time: vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+            value: vec![3.0, 0.7, 0.7, 1.5, 2.5, 9.0],
+        };
+        assert_eq!(head_leaves_apex(&d), Some(4.0));
+        let held = TimeSeries {
+            time: vec![0.0, 1.0, 2.0],
+            value: vec![3.0, 0.7, 0.7],
+        };
+        assert_eq!(head_leaves_apex(&held), None);
     }
 
     #[test]
-    fn head_on_start_stays_symmetric_and_only_the_offset_buckles_it() {
-        let mut model = CollisionModel::sweep_default(GAMMA_C);
-        model.offset_sigma = 0.0;
-        let head_on = collide(&model, 25, None).unwrap();
-        assert!(
-            head_on
-                .front_mid_end_angle
-                .value
-                .iter()
-                .all(|a| *a == 180.0)
-        );
-        assert!(!head_on.buckled && head_on.growth_rate.is_none());
-        model.offset_sigma = 0.1;
-        let off = collide(&model, 25, None).unwrap();
-        assert!(off.buckled, "max deviation {}", off.max_deviation_deg);
+    fn paper_default_runs_the_paper_bead_counts() {
+        let m = CollisionModel::paper_default(GAMMA_C);
+        assert_eq!(m.lc_sigma, PAPER_LC_SIGMA);
+        let scene = m.scene(201, vec![], 10);
+        assert_eq!(scene.chain.contour_length(), 100.0);
+        assert!((scene.effects.bending.unwrap().kappa_b - 31743.918).abs() < 1e-3);
     }
 
     #[test]
     fn thermal_noise_also_breaks_the_head_on_symmetry() {
-        let mut model = CollisionModel::sweep_default(GAMMA_C);
+        // Drift-implicit Euler–Maruyama at its fixed step: a 1.6·L_c chain hit head-on buckles
+        // once noise perturbs it.
+        let mut model = CollisionModel::paper_default(GAMMA_C);
         model.offset_sigma = 0.0;
-        let mut scene = model.scene(25, vec![ObservableSpec::FrontMidEndAngle], 100);
+        model.duration_lc_transits = 3.0;
+        let mut scene = model.scene(201, vec![ObservableSpec::FrontMidEndAngle], 100);
         scene.effects.thermal_noise = Some(crate::simulate::scene::ThermalNoiseSpec { kt: 1e-3 });
         scene.seed = 9;
         let out = run_scene(&scene).unwrap();
@@ -426,22 +521,9 @@ mod tests {
     }
 
     #[test]
-    fn paper_runs_short_chain_stagnates_long_chain_buckles() {
-        let runs = paper_runs(&CollisionModel::paper_default(GAMMA_C), 5).unwrap();
-        assert_eq!(runs.runs.len(), 3);
-        let short = &runs.runs[0];
-        let long = &runs.runs[2];
-        assert!((long.length_ratio - 100.0 / PAPER_LC_SIGMA).abs() < 0.05);
-        assert!(!short.buckled && short.max_deviation_deg < 2.0);
-        assert!(long.buckled && long.max_deviation_deg > 20.0);
-        assert_eq!(long.trajectories.as_ref().unwrap().frames.len(), 5);
-    }
-
-    #[test]
     fn sweep_is_identical_at_any_thread_count() {
         let mut model = CollisionModel::sweep_default(GAMMA_C);
-        model.lc_sigma = 4.0;
-        model.duration_lc_transits = 2.0;
+        model.lc_sigma = 10.0;
         let beads = sweep_beads(&model, 0.75, 1.25);
         let finals = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -250,16 +250,49 @@ impl<'de> Deserialize<'de> for FrictionSpec {
     }
 }
 
+/// Which integrator steps the chain.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Bonds, bending and obstacle contact linearly implicit (exact Jacobian, banded solve):
+    /// adaptive ROS2 steps from a local error estimate without noise, drift-implicit
+    /// Euler–Maruyama at a fixed step with `thermal_noise`.
+    #[default]
+    Implicit,
+    /// Euler–Maruyama at a fixed step below the explicit stability bound (the reference).
+    Explicit,
+}
+
+impl IntegratorKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Implicit => "implicit",
+            IntegratorKind::Explicit => "explicit",
+        }
+    }
+}
+
 /// Run length and time-step control.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// Simulated time (units of γσ²/energy, i.e. σ/v₀ when F_a = γ = σ = 1).
     pub duration: f64,
-    /// `dt = stability_margin × (explicit-Euler stability bound)`, in (0, 1].
+    /// `implicit` (default) or `explicit`.
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Implicit, without noise: the local error tolerance of the adaptive step, in units of
+    /// length (σ): the largest per-bead difference between the step's second- and first-order
+    /// solutions. Ignored by the explicit integrator and with thermal noise.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// `dt = stability_margin × bound`, in (0, 1]: for the explicit integrator the bound over
+    /// all effects; for implicit stepping with thermal noise the bound over the effects that
+    /// stay explicit (propulsion, self-avoidance).
     #[serde(default = "half")]
     pub stability_margin: f64,
-    /// Explicit time step; refused if above the stability bound.
+    /// Explicit: the time step, refused if above the stability bound. Implicit with thermal
+    /// noise: the fixed step. Implicit without noise: the largest step allowed.
     #[serde(default)]
     pub dt: Option<f64>,
     /// Number of sampling intervals for time-series observables.
@@ -279,6 +312,8 @@ pub enum ObservableSpec {
     HeadForce,
     /// First time each bead touches the obstacle (checked every step).
     ContactTimes,
+    /// Distance of the head (bead 0) from the trap's apex, per sample (σ).
+    HeadApexDistance,
 }
 
 fn one() -> f64 {
@@ -295,6 +330,11 @@ fn default_k_bond() -> f64 {
 }
 fn default_samples() -> usize {
     200
+}
+/// Default implicit tolerance, σ; chosen on the accuracy-vs-time study (`simulate::accuracy`).
+pub const DEFAULT_TOLERANCE: f64 = 1.0e-3;
+fn default_tolerance() -> f64 {
+    DEFAULT_TOLERANCE
 }
 
 /// `key:` with no value means "present with defaults"; a missing key (serde default) is absent.
@@ -405,6 +445,7 @@ impl Scene {
         if let Some(dt) = self.run.dt {
             positive("run.dt", dt)?;
         }
+        positive("run.tolerance", self.run.tolerance)?;
         if self.run.samples == 0 {
             return bad("run.samples must be at least 1".into());
         }

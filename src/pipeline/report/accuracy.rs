@@ -1,5 +1,6 @@
 //! "Accuracy costs time": error against a converged reference versus wall time for each solver
-//! (Kirchhoff method of lines, critical-root finder, hypergeometric series, bead chain), the
+//! (Kirchhoff method of lines, critical-root finder, hypergeometric series, bead chain: explicit
+//! over its time step and implicit over its tolerance), the
 //! workflow's default setting marked. Errors of exactly zero (agreement with the reference to
 //! the last bit) are drawn at 10⁻¹⁶, machine precision, since a log axis has no zero.
 
@@ -10,7 +11,8 @@ use crate::figures::style::{self, Size};
 use crate::pipeline::kirchhoff::TheoryAccuracy;
 use crate::pipeline::profile_fits::ProfileAccuracy;
 use crate::report::Panel;
-use crate::simulate::accuracy::{AccuracyTable, Knob};
+use crate::simulate::accuracy::AccuracyTable;
+use crate::simulate::scene::IntegratorKind;
 
 const FLOOR: f64 = 1e-16;
 
@@ -229,10 +231,12 @@ pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
         let t: AccuracyTable = serde_json::from_value(a.record.clone())
             .map_err(|e| Error::failed(format!("bead_chain_accuracy record: {e}")))?;
         let mut curves = Vec::new();
-        for (i, (knob, label)) in [
-            (Knob::StabilityMargin, "time-step margin varies"),
-            (Knob::KBond, "bond stiffness varies"),
-            (Knob::LcSigma, "Lc/σ varies"),
+        for (i, (integrator, label)) in [
+            (
+                IntegratorKind::Explicit,
+                "explicit Euler, dt = margin × bound varies",
+            ),
+            (IntegratorKind::Implicit, "implicit ROS2, tolerance varies"),
         ]
         .into_iter()
         .enumerate()
@@ -240,11 +244,8 @@ pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
             let pts = t
                 .rows
                 .iter()
-                .filter(|r| r.knob == knob)
-                .filter_map(|r| {
-                    r.error_vs_reference
-                        .map(|e| (r.wall_time_s, e, r.is_default))
-                })
+                .filter(|r| r.integrator == integrator)
+                .map(|r| (r.timing.wall_time_s, r.max_angle_error_deg, r.is_default))
                 .collect();
             curves.extend(curve(label.into(), i, pts));
         }
@@ -252,15 +253,21 @@ pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
             view,
             "acc-bead-chain",
             "bead_chain_accuracy",
-            "Bead-chain threshold",
+            "Bead-chain trajectory",
             format!(
-                "Relative change of the bead chain's numerical buckling threshold (zero of the \
-                 growth rate, analytic Lc = {}σ) against the finest setting of each knob vs wall \
-                 time; ringed: the default. Errors of 0 (the reference itself) are drawn at \
-                 10⁻¹⁶.",
-                t.analytic_lc_sigma
+                "Largest error of the front–mid–end angle over one collision ({} beads, \
+                 L = {:.1}·Lc at Lc = {}σ, {} Lc/v₀) against a reference run (implicit, \
+                 tolerance {:.0e}σ) vs wall time: explicit Euler–Maruyama over its time step \
+                 (margins of the stability bound {:.2e}), implicit ROS2 over its tolerance; \
+                 ringed: each integrator's default.",
+                t.beads,
+                (t.beads - 1) as f64 / 2.0 / t.model.lc_sigma,
+                t.model.lc_sigma,
+                t.model.duration_lc_transits,
+                t.reference_tolerance,
+                t.explicit_bound
             ),
-            "Relative threshold error",
+            "Angle error max|Δθ| (°)",
             curves,
         )?);
     }

@@ -8,6 +8,7 @@
 
 use super::Effect;
 use crate::simulate::Vec2;
+use crate::simulate::banded::{BlockBand, Mat2};
 
 #[derive(Debug, Clone)]
 pub struct Bending {
@@ -48,6 +49,35 @@ fn angle_gradient(b: Vec2) -> Vec2 {
     }
 }
 
+/// Hessian of `angle(b)` with respect to `b`: `∂g/∂b` for `g = (−b_y, b_x)/q`, `q = |b|²`,
+/// `= [[2b_x b_y, b_y² − b_x²], [b_y² − b_x², −2b_x b_y]]/q²` (symmetric, traceless).
+#[inline]
+fn angle_hessian(b: Vec2) -> Mat2 {
+    let q = b.norm_squared();
+    if q == 0.0 {
+        return Mat2::zeros();
+    }
+    let (xy, d) = (2.0 * b.x * b.y, b.y * b.y - b.x * b.x);
+    Mat2::new(xy, d, d, -xy) / (q * q)
+}
+
+impl Bending {
+    /// Fills `grad` (per bond) and `psi` (per bead, 0 at the ends) for `positions`.
+    fn angles(&mut self, positions: &[Vec2]) {
+        self.grad.clear();
+        self.grad
+            .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
+        self.psi.clear();
+        self.psi.push(0.0);
+        self.psi.extend(
+            positions
+                .windows(3)
+                .map(|w| turning_angle(w[1] - w[0], w[2] - w[1])),
+        );
+        self.psi.push(0.0);
+    }
+}
+
 impl Effect for Bending {
     fn name(&self) -> &'static str {
         "bending"
@@ -62,17 +92,7 @@ impl Effect for Bending {
         if n < 3 {
             return;
         }
-        self.grad.clear();
-        self.grad
-            .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
-        self.psi.clear();
-        self.psi.push(0.0);
-        self.psi.extend(
-            positions
-                .windows(3)
-                .map(|w| turning_angle(w[1] - w[0], w[2] - w[1])),
-        );
-        self.psi.push(0.0);
+        self.angles(positions);
         let (g, psi, k) = (&self.grad, &self.psi, self.kappa_b);
         forces[0] += g[0] * (k * (psi[0] - psi[1]));
         for i in 1..n - 1 {
@@ -94,6 +114,42 @@ impl Effect for Bending {
     /// is `κ_b/a² DᵀD` with D the second-difference operator, `‖D‖² ≤ 16`.
     fn stiffness(&self) -> f64 {
         16.0 * self.kappa_b / (self.bond_length * self.bond_length)
+    }
+
+    fn implicit(&self) -> bool {
+        true
+    }
+
+    /// `J = −κ_b Σ_j [∇ψ_j ∇ψ_jᵀ + ψ_j ∇²ψ_j]`. The first (Gauss–Newton) part couples the three
+    /// beads of joint j through `v = (g_{j−1}, −g_{j−1} − g_j, g_j)`; in the second, bond k
+    /// enters ψ_k as `+angle(b_k)` and ψ_{k+1} as `−angle(b_k)`, so it sums to
+    /// `Σ_k (ψ_k − ψ_{k+1}) ∇²angle(b_k)`, each term `±H(b_k)` on the blocks of beads k, k+1.
+    fn add_jacobian(&mut self, positions: &[Vec2], jac: &mut BlockBand) {
+        let n = positions.len();
+        if n < 3 {
+            return;
+        }
+        self.angles(positions);
+        let (g, psi, k) = (&self.grad, &self.psi, self.kappa_b);
+        for j in 1..n - 1 {
+            let v = [g[j - 1], -g[j - 1] - g[j], g[j]];
+            for (a, va) in v.iter().enumerate() {
+                for (b, vb) in v.iter().enumerate() {
+                    jac.add(j - 1 + a, j - 1 + b, &(va * vb.transpose() * -k));
+                }
+            }
+        }
+        for (bond, w) in positions.windows(2).enumerate() {
+            let c = psi[bond] - psi[bond + 1];
+            if c == 0.0 {
+                continue;
+            }
+            let h = angle_hessian(w[1] - w[0]) * (-k * c);
+            jac.add(bond, bond, &h);
+            jac.add(bond + 1, bond + 1, &h);
+            jac.add(bond, bond + 1, &-h);
+            jac.add(bond + 1, bond, &-h);
+        }
     }
 }
 

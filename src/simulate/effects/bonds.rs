@@ -3,6 +3,7 @@
 
 use super::Effect;
 use crate::simulate::Vec2;
+use crate::simulate::banded::{BlockBand, Mat2};
 
 #[derive(Debug, Clone)]
 pub struct Bonds {
@@ -52,6 +53,29 @@ impl Effect for Bonds {
     /// term `T/r` that is far smaller for stiff bonds.
     fn stiffness(&self) -> f64 {
         4.0 * self.k_bond
+    }
+
+    fn implicit(&self) -> bool {
+        true
+    }
+
+    /// With `b = x_{k+1} − x_k`, `F_k = k(1 − r₀/r) b`, so
+    /// `∂F_k/∂x_{k+1} = K = k[(1 − r₀/r) I + (r₀/r) b̂b̂ᵀ]`, `∂F_k/∂x_k = −K` and `F_{k+1} = −F_k`.
+    fn add_jacobian(&mut self, positions: &[Vec2], jac: &mut BlockBand) {
+        for k in 0..positions.len().saturating_sub(1) {
+            let b = positions[k + 1] - positions[k];
+            let r = b.norm();
+            if r == 0.0 {
+                continue;
+            }
+            let u = b / r;
+            let ratio = self.rest_length / r;
+            let kk = (Mat2::identity() * (1.0 - ratio) + u * u.transpose() * ratio) * self.k_bond;
+            jac.add(k, k, &-kk);
+            jac.add(k, k + 1, &kk);
+            jac.add(k + 1, k, &kk);
+            jac.add(k + 1, k + 1, &-kk);
+        }
     }
 }
 

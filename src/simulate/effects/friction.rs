@@ -6,6 +6,7 @@
 
 use super::{tangents, unit_bonds};
 use crate::simulate::Vec2;
+use crate::simulate::banded::Mat2;
 use crate::simulate::scene::FrictionSpec;
 
 #[derive(Debug, Clone)]
@@ -34,6 +35,72 @@ impl Mobility {
                 bonds: Vec::with_capacity(beads),
                 tangents: vec![Vec2::zeros(); beads],
             },
+        }
+    }
+
+    /// Prepares the per-bead mobility for `positions` (anisotropic friction: the local
+    /// tangents); [`Mobility::block`], [`Mobility::apply`] and [`Mobility::noise`] then use it.
+    pub fn update(&mut self, positions: &[Vec2]) {
+        if let Mobility::Anisotropic {
+            bonds, tangents: t, ..
+        } = self
+        {
+            unit_bonds(positions, bonds);
+            tangents(bonds, t);
+        }
+    }
+
+    /// Bead `i`'s 2×2 mobility `M_i` (velocity per force) at the last [`Mobility::update`].
+    pub fn block(&self, i: usize) -> Mat2 {
+        match self {
+            Mobility::Isotropic { gamma } => Mat2::identity() / *gamma,
+            Mobility::Anisotropic {
+                parallel,
+                perpendicular,
+                tangents: t,
+                ..
+            } => {
+                let (t, n) = (t[i], Vec2::new(-t[i].y, t[i].x));
+                t * t.transpose() / *parallel + n * n.transpose() / *perpendicular
+            }
+        }
+    }
+
+    /// `M_i f` at the last [`Mobility::update`].
+    #[inline]
+    pub fn apply(&self, i: usize, f: Vec2) -> Vec2 {
+        match self {
+            Mobility::Isotropic { gamma } => f / *gamma,
+            Mobility::Anisotropic {
+                parallel,
+                perpendicular,
+                tangents: t,
+                ..
+            } => {
+                let (t, n) = (t[i], Vec2::new(-t[i].y, t[i].x));
+                t * (t.dot(&f) / *parallel) + n * (n.dot(&f) / *perpendicular)
+            }
+        }
+    }
+
+    /// Brownian displacement of bead `i` over `dt`, `√(2 kT dt M_i) z` for standard normals
+    /// `z` (tangent and normal components for anisotropic friction), at the last update.
+    #[inline]
+    pub fn noise(&self, i: usize, dt: f64, kt: f64, z: [f64; 2]) -> Vec2 {
+        match self {
+            Mobility::Isotropic { gamma } => {
+                Vec2::new(z[0], z[1]) * (2.0 * kt * dt / *gamma).sqrt()
+            }
+            Mobility::Anisotropic {
+                parallel,
+                perpendicular,
+                tangents: t,
+                ..
+            } => {
+                let (t, n) = (t[i], Vec2::new(-t[i].y, t[i].x));
+                t * (z[0] * (2.0 * kt * dt / *parallel).sqrt())
+                    + n * (z[1] * (2.0 * kt * dt / *perpendicular).sqrt())
+            }
         }
     }
 

@@ -4,6 +4,10 @@
 //! the effects the scene names and applies each over the whole chain once per step, so an
 //! absent effect is never visited. Friction (the mobility) and thermal noise act on the
 //! displacement rather than adding a force; they live in [`friction`] and [`thermal_noise`].
+//!
+//! The local effects (bonds, bending, the obstacle's contact) also give their exact force
+//! Jacobian, which the implicit integrator treats linearly implicitly; the others
+//! (propulsion, self-avoidance) stay explicit in every integrator.
 
 pub mod bending;
 pub mod bonds;
@@ -14,6 +18,7 @@ pub mod self_avoidance;
 pub mod thermal_noise;
 
 use super::Vec2;
+use super::banded::BlockBand;
 use super::scene::{ObstacleSpec, Scene};
 
 /// A force contribution to the overdamped equation `γ dx/dt = F`.
@@ -28,6 +33,14 @@ pub trait Effect: Send {
     /// Euler step is stable for `dt < 2γ/λ_max`; summing the bounds of all effects bounds the
     /// total (Weyl's inequality), which is how the integrator picks `dt`.
     fn stiffness(&self) -> f64;
+    /// Whether [`Effect::add_jacobian`] gives this effect's Jacobian, so that the implicit
+    /// integrator treats it implicitly (and its stiffness does not limit that integrator).
+    fn implicit(&self) -> bool {
+        false
+    }
+    /// Adds the exact `∂F/∂x` of this effect (only beads at most two apart may be coupled).
+    /// Effects that are always explicit add nothing.
+    fn add_jacobian(&mut self, _positions: &[Vec2], _jac: &mut BlockBand) {}
 }
 
 /// Largest load a single contact may have to carry: the whole chain's propulsion, `N·F_a`
@@ -122,6 +135,17 @@ impl Wca {
         let s6 = s2 * s2 * s2;
         24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2
     }
+    /// `d(force_over_r)/d(r²)`, for the exact contact Jacobian
+    /// `∂(φ(r²)·d)/∂d = φ I + 2φ'(r²) d dᵀ`; 0 beyond the cutoff.
+    #[inline]
+    pub fn force_over_r_slope(&self, r2: f64) -> f64 {
+        if r2 >= self.cutoff2 {
+            return 0.0;
+        }
+        let s2 = self.sigma * self.sigma / r2;
+        let s6 = s2 * s2 * s2;
+        24.0 * self.epsilon * (4.0 * s6 - 14.0 * s6 * s6) / (r2 * r2)
+    }
     /// `|dF/dr|` at distance `r`: the contact stiffness.
     pub fn stiffness_at(&self, r: f64) -> f64 {
         let s = self.sigma / r;
@@ -199,6 +223,88 @@ mod tests {
         assert_eq!(w.force_over_r(w.cutoff().powi(2) * 1.0001), 0.0);
         // Continuous at the cutoff (shifted potential).
         assert!(w.energy(w.cutoff() * 0.999999).abs() < 1e-6);
+    }
+
+    /// Central differences of `add_forces` against `add_jacobian`, every block.
+    fn assert_jacobian_matches_finite_differences(effect: &mut dyn Effect, x: &[Vec2]) {
+        let n = x.len();
+        let mut jac = BlockBand::new(n);
+        effect.add_jacobian(x, &mut jac);
+        let h = 1e-6;
+        let mut worst: f64 = 0.0;
+        for j in 0..n {
+            for d in 0..2 {
+                let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+                xp[j][d] += h;
+                xm[j][d] -= h;
+                let (mut fp, mut fm) = (vec![Vec2::zeros(); n], vec![Vec2::zeros(); n]);
+                effect.add_forces(&xp, &mut fp);
+                effect.add_forces(&xm, &mut fm);
+                for i in 0..n {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let exact = jac.get(i, j).column(d).into_owned();
+                    let scale = exact.norm().max(fd.norm()).max(1.0);
+                    let err = (fd - exact).norm() / scale;
+                    worst = worst.max(err);
+                    assert!(
+                        err < 1e-5,
+                        "{}: ∂F_{i}/∂x_{j}[{d}]: fd {fd:?} vs exact {exact:?}",
+                        effect.name()
+                    );
+                }
+            }
+        }
+        assert!(worst.is_finite());
+    }
+
+    /// A bent, stretched and compressed chain (bonds 0.45–0.6, turning angles up to ~0.5 rad).
+    fn wiggly_chain(n: usize) -> Vec<Vec2> {
+        let mut x = vec![Vec2::new(0.3, 0.2)];
+        let mut angle: f64 = 0.4;
+        for k in 1..n {
+            angle += 0.5 * (k as f64 * 1.3).sin();
+            let len = 0.5 + 0.1 * (k as f64 * 0.7).cos();
+            let last = x[k - 1];
+            x.push(last + Vec2::new(angle.cos(), angle.sin()) * len);
+        }
+        x
+    }
+
+    #[test]
+    fn bond_and_bending_jacobians_are_exact() {
+        for n in [2, 3, 4, 9] {
+            let x = wiggly_chain(n);
+            assert_jacobian_matches_finite_differences(&mut bonds::Bonds::new(300.0, 0.5), &x);
+            assert_jacobian_matches_finite_differences(&mut bending::Bending::new(7.0, 0.5), &x);
+        }
+    }
+
+    #[test]
+    fn contact_jacobian_is_exact_beside_a_wall_at_the_apex_and_against_both_walls() {
+        let spec = crate::simulate::scene::VTrapSpec {
+            angle_deg: 90.0,
+            apex: [0.0, 0.0],
+            axis_deg: 0.0,
+            epsilon: 1.0,
+            wca_sigma: None,
+        };
+        let mut trap = obstacle::VTrap::new(&spec, 1.0, 10.0);
+        // Beside the upper wall; in the apex touching both walls; behind the apex (nearest
+        // point the apex itself for both walls); off-axis in the apex region.
+        let x = vec![
+            Vec2::new(1.2, 0.85),
+            Vec2::new(0.62, 0.0),
+            Vec2::new(-0.3, 0.1),
+            Vec2::new(0.55, 0.12),
+        ];
+        let mut jac = BlockBand::new(x.len());
+        trap.add_jacobian(&x, &mut jac);
+        // The bead in the apex feels both walls: its Jacobian is the sum of two rank-2 terms,
+        // symmetric about the axis (no x–y coupling by mirror symmetry).
+        let apex = jac.get(1, 1);
+        assert!(apex[(0, 1)] == 0.0 && apex[(1, 0)] == 0.0, "{apex:?}");
+        assert!(apex[(0, 0)] < 0.0 && apex[(1, 1)] < 0.0);
+        assert_jacobian_matches_finite_differences(&mut trap, &x);
     }
 
     #[test]

@@ -5,6 +5,7 @@
 
 use super::{Effect, Wca};
 use crate::simulate::Vec2;
+use crate::simulate::banded::{BlockBand, Mat2};
 use crate::simulate::scene::VTrapSpec;
 
 #[derive(Debug, Clone)]
@@ -33,6 +34,11 @@ impl VTrap {
         }
     }
 
+    /// The apex, where the two walls meet.
+    pub fn apex(&self) -> Vec2 {
+        self.apex
+    }
+
     /// Vector from the nearest point of wall `w` to `x`.
     #[inline]
     fn separation(&self, x: Vec2, w: usize) -> Vec2 {
@@ -50,6 +56,31 @@ impl VTrap {
             f += d * self.wca.force_over_r(d.norm_squared());
         }
         f
+    }
+
+    /// `∂F/∂x` of the trap's force on a bead at `x`: per wall, with separation `d = P(x − apex)`
+    /// (`P = I − wwᵀ` beside the wall, `I` beyond its end at the apex) and `F = φ(|d|²) d`,
+    /// `∂F/∂x = φ P + 2φ'(|d|²) d dᵀ` (d lies in P's range). Both walls add when a bead sits in
+    /// the apex.
+    pub fn jacobian_at(&self, x: Vec2) -> Mat2 {
+        let mut jac = Mat2::zeros();
+        for w in 0..2 {
+            let rel = x - self.apex;
+            let s = rel.dot(&self.walls[w]);
+            let (d, p) = if s > 0.0 {
+                let u = self.walls[w];
+                (rel - u * s, Mat2::identity() - u * u.transpose())
+            } else {
+                (rel, Mat2::identity())
+            };
+            let r2 = d.norm_squared();
+            if r2 >= self.wca.cutoff2() {
+                continue;
+            }
+            jac += p * self.wca.force_over_r(r2)
+                + d * d.transpose() * (2.0 * self.wca.force_over_r_slope(r2));
+        }
+        jac
     }
 
     /// Whether a bead at `x` is within the WCA range of a wall.
@@ -85,6 +116,20 @@ impl Effect for VTrap {
 
     fn stiffness(&self) -> f64 {
         self.stiffness
+    }
+
+    fn implicit(&self) -> bool {
+        true
+    }
+
+    /// Diagonal per bead: the trap acts on each bead alone.
+    fn add_jacobian(&mut self, positions: &[Vec2], jac: &mut BlockBand) {
+        for (i, x) in positions.iter().enumerate() {
+            let j = self.jacobian_at(*x);
+            if j != Mat2::zeros() {
+                jac.add(i, i, &j);
+            }
+        }
     }
 }
 
