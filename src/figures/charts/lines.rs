@@ -251,8 +251,16 @@ fn draw_lines(
                         .map_err(draw_err)?
                 };
                 if k == 0 && legend && !c.series.label.is_empty() {
+                    // The swatch is drawn as the curve is: a dashed curve gets a dashed one.
+                    let dashed = c.dashed;
                     anno.label(c.series.label.clone()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                        let (on, off) = if dashed { DASH_PX } else { (24, 0) };
+                        plotters::element::DashedPathElement::new(
+                            vec![(x, y), (x + 24, y)].into_iter(),
+                            on,
+                            off,
+                            colour.stroke_width(2),
+                        )
                     });
                 }
             }
