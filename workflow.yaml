@@ -58,14 +58,20 @@ steps:
   - id: kirchhoff_accuracy
     kind: kirchhoff_accuracy
 
-  # Figure S6: bead chains hitting a V-trap (short ones stagnate, long ones buckle) ...
+  # Figure S6 at the paper's scale (Lc = 62.37σ; 21, 127, 201 beads): bead chains hitting a
+  # V-trap (short ones stagnate, long ones buckle), integrated implicitly ...
   - id: bead_chain_runs
     kind: bead_chain_runs
     needs: [critical_gamma]
-  # ... and the length sweep that locates the numerical threshold against the analytic Lc.
+    params: {lc_sigma: 62.37, integrator: implicit}
+  # ... the length sweep (every bead, 0.9–1.1 Lc) that brackets the numerical threshold
+  # against the analytic Lc ...
   - id: bead_chain_sweep
     kind: bead_chain_sweep
     needs: [critical_gamma]
+    params: {lc_sigma: 62.37, integrator: implicit, from_lc: 0.9, to_lc: 1.1}
+  # ... and accuracy vs wall time of both integrators (explicit over dt, implicit over
+  # tolerance) on a scaled collision where the explicit reference is cheap.
   - id: bead_chain_accuracy
     kind: bead_chain_accuracy
     needs: [critical_gamma]

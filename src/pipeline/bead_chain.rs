@@ -1,10 +1,9 @@
-//! Bead-chain steps (Methods, last paragraph; figure S6): the three collisions of S6a/b, the
-//! sweep over chain length that locates the numerical buckling threshold, and its accuracy
-//! against time step and bond stiffness.
+//! Bead-chain steps (Methods, last paragraph; figure S6): the collisions of S6a/b, the sweep
+//! over chain length that locates the numerical buckling threshold, and the accuracy of both
+//! integrators against the wall time they cost.
 //!
-//! Lengths are scaled so that the analytic Lc is 10σ rather than the paper's 62.37σ while each
-//! chain keeps its L/Lc (hence its Γ): an explicit integrator's step count grows like Lc⁴ and
-//! the paper's size costs hours (see `simulate::runs`).
+//! All at the paper's scale (Lc = 62.37σ; 21, 127 and 201 beads), which the implicit
+//! integrator makes affordable (see `simulate::runs` and `simulate::implicit`).
 
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +14,7 @@ use crate::simulate::accuracy::{AccuracyConfig, AccuracyTable, accuracy_table};
 use crate::simulate::runs::{
     CollisionModel, PaperRuns, ThresholdSweep, paper_runs, sweep_beads, threshold_sweep,
 };
+use crate::simulate::scene::{DEFAULT_TOLERANCE, IntegratorKind};
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 fn failed(e: SimulateError) -> Error {
@@ -32,17 +32,28 @@ fn failed(e: SimulateError) -> Error {
 pub struct ChainParams {
     #[serde(default = "default_lc")]
     pub lc_sigma: f64,
+    /// Bond stiffness in units of F_a/σ.
     #[serde(default = "default_k_bond")]
     pub k_bond: f64,
+    /// `implicit` (default) or `explicit` (hours at the paper's scale).
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Implicit integrator: local error tolerance, σ.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// Explicit integrator: dt = margin × stability bound.
     #[serde(default = "default_margin")]
     pub stability_margin: f64,
 }
 
 fn default_lc() -> f64 {
-    10.0
+    crate::simulate::runs::PAPER_LC_SIGMA
 }
 fn default_k_bond() -> f64 {
-    2000.0
+    2.0e4
+}
+fn default_tolerance() -> f64 {
+    DEFAULT_TOLERANCE
 }
 fn default_margin() -> f64 {
     0.5
@@ -52,15 +63,19 @@ impl ChainParams {
     fn apply(&self, mut m: CollisionModel) -> Result<CollisionModel> {
         if !(self.lc_sigma > 1.0
             && self.k_bond > 0.0
+            && self.tolerance > 0.0
             && self.stability_margin > 0.0
             && self.stability_margin <= 1.0)
         {
             return Err(Error::input(
-                "bead chain: need lc_sigma > 1, k_bond > 0, 0 < stability_margin ≤ 1",
+                "bead chain: need lc_sigma > 1, k_bond > 0, tolerance > 0, \
+                 0 < stability_margin ≤ 1",
             ));
         }
         m.lc_sigma = self.lc_sigma;
         m.k_bond = self.k_bond;
+        m.integrator = self.integrator;
+        m.tolerance = self.tolerance;
         m.stability_margin = self.stability_margin;
         Ok(m)
     }
@@ -86,7 +101,7 @@ impl StepKind for BeadChainRuns {
     type Params = RunsParams;
     type Output = PaperRuns;
     const NAME: &'static str = "bead_chain_runs";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(p: &RunsParams, ctx: &StepContext) -> Result<StepOutput<PaperRuns>> {
         let gc = ctx
@@ -113,17 +128,17 @@ pub struct SweepParams {
 }
 
 fn default_from() -> f64 {
-    0.8
+    0.9
 }
 fn default_to() -> f64 {
-    1.2
+    1.1
 }
 
 impl StepKind for BeadChainSweep {
     type Params = SweepParams;
     type Output = ThresholdSweep;
     const NAME: &'static str = "bead_chain_sweep";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ThresholdSweep>> {
         let gc = ctx
@@ -134,7 +149,8 @@ impl StepKind for BeadChainSweep {
         let sweep = threshold_sweep(&model, &beads).map_err(failed)?;
         let threshold = sweep.threshold_lc_sigma.ok_or_else(|| {
             Error::failed(format!(
-                "bead chain sweep {:.2}–{:.2} Lc did not bracket the threshold; widen from_lc/to_lc",
+                "bead chain sweep {:.2}–{:.2} Lc found no stable chain next to an unstable one \
+                 (growth rate changing sign); widen from_lc/to_lc",
                 p.from_lc, p.to_lc
             ))
         })?;

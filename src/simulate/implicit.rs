@@ -255,3 +255,64 @@ pub fn step_factor(err: f64) -> f64 {
         (0.9 / err.sqrt()).clamp(0.2, 5.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::simulate::{Integrator, Scene};
+
+    /// Stationary variance of one harmonic bond's length under thermal noise, sampled every
+    /// step for `steps` steps of `dt` after a burn-in.
+    fn bond_length_variance(kind: &str, kt: f64, dt: f64, steps: usize) -> f64 {
+        let scene = Scene::from_yaml(&format!(
+            "chain: {{beads: 2}}
+effects: {{bonds: {{k_bond: 100}}, thermal_noise: {{kT: {kt:e}}}, friction: isotropic}}
+run: {{duration: 1.0, dt: {dt}, integrator: {kind}}}
+seed: 4"
+        ))
+        .unwrap();
+        let mut it = Integrator::new(&scene).unwrap();
+        for _ in 0..1000 {
+            it.step().unwrap();
+        }
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for _ in 0..steps {
+            it.step().unwrap();
+            let r = (it.positions()[1] - it.positions()[0]).norm();
+            s1 += r;
+            s2 += r * r;
+        }
+        let n = steps as f64;
+        s2 / n - (s1 / n).powi(2)
+    }
+
+    #[test]
+    fn drift_implicit_euler_maruyama_has_the_closed_form_stationary_variance() {
+        // The bond length is an Ornstein–Uhlenbeck coordinate with rate λ = 2k/γ = 200 and
+        // stationary variance kT/k = 1e-5. Discretised, its stationary variance is
+        // (kT/k)/(1 + λh/2) for the drift-implicit scheme and (kT/k)/(1 − λh/2) for explicit
+        // Euler–Maruyama (solving σ² = (σ² + 2Dh)/(1 + λh)², resp. (1 − λh)²σ² + 2Dh).
+        // Two different predictions, each matched: λh = 2 → 5e-6 implicit; λh = 1 → 2e-5
+        // explicit. 2·10⁵ samples (lag-one correlation ≤ 1/3) give ≈ 0.5 % relative error.
+        let implicit = bond_length_variance("implicit", 1e-3, 0.01, 200_000);
+        let explicit = bond_length_variance("explicit", 1e-3, 0.005, 200_000);
+        assert!(
+            (implicit / 5e-6 - 1.0).abs() < 0.03,
+            "implicit {implicit:e}"
+        );
+        assert!(
+            (explicit / 2e-5 - 1.0).abs() < 0.03,
+            "explicit {explicit:e}"
+        );
+    }
+
+    #[test]
+    fn implicit_steps_stay_stable_far_beyond_the_explicit_bound() {
+        // λh = 200 (a hundred times the explicit limit λh < 2): the stiff bond is damped, not
+        // amplified, and its variance follows the same formula (kT/k)/(1 + λh/2). kT is tiny
+        // so that the kicks across the bond (which the linearised step does not rotate with)
+        // stay negligible: their length error ~ (2·2kT h/γ)/r is 10⁻³ of the radial spread.
+        let v = bond_length_variance("implicit", 1e-9, 1.0, 20_000);
+        let expected = 1e-11 / 101.0;
+        assert!((v / expected - 1.0).abs() < 0.1, "{v:e} vs {expected:e}");
+    }
+}

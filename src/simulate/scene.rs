@@ -332,7 +332,7 @@ fn default_samples() -> usize {
     200
 }
 /// Default implicit tolerance, σ; chosen on the accuracy-vs-time study (`simulate::accuracy`).
-pub const DEFAULT_TOLERANCE: f64 = 1.0e-3;
+pub const DEFAULT_TOLERANCE: f64 = 1.0e-4;
 fn default_tolerance() -> f64 {
     DEFAULT_TOLERANCE
 }

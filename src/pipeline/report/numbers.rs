@@ -232,7 +232,7 @@ pub fn rows(view: &RunView, truth: Option<&SyntheticTruth>) -> Vec<NumberRow> {
     let k = "simulation.bead_chain.analytic_lc_sigma";
     push(
         &mut rows,
-        "Bead chain: analytic Lc (scaled here, same L/Lc)".into(),
+        "Bead chain: analytic Lc".into(),
         "σ",
         Some(Value::exact(62.37)),
         get(r, k).map(Value::exact),
