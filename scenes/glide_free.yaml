@@ -1,6 +1,7 @@
 # A straight active chain gliding without an obstacle: every bead moves at v = F_a/γ along
 # the heading (here 0.5σ per unit time). No noise, no self-avoidance: those effects are absent
-# and cost nothing.
+# and cost nothing. Integrated implicitly (the default); `run: {integrator: explicit}` gives the
+# Euler–Maruyama reference, the same path here.
 chain:
   beads: 41
   sigma: 1.0

@@ -3,6 +3,7 @@
 //! whole [`crate::simulate::SceneOutput`]: steps, wall time, bead-steps per second and, for
 //! comparison, the explicit integrator's stability bound and step count.
 
+use std::io::Write;
 use std::path::Path;
 
 use crate::error::{Error, Result};
@@ -30,10 +31,8 @@ pub fn simulate_cmd(scene_path: &Path, out: Option<&Path>, json: bool) -> Result
         atomic_write(&dir.join("observables.json"), observations.as_bytes())?;
     }
     if json {
-        println!(
-            "{}",
-            serde_json::to_string(&output).map_err(|e| Error::failed(e.to_string()))?
-        );
+        let text = serde_json::to_string(&output).map_err(|e| Error::failed(e.to_string()))?;
+        print_line(&text)?;
     } else {
         let steps = match (output.rejected_steps, output.tolerance) {
             (Some(rejected), Some(tol)) => format!(
@@ -46,7 +45,7 @@ pub fn simulate_cmd(scene_path: &Path, out: Option<&Path>, json: bool) -> Result
             ),
             _ => format!("{} steps of dt = {:.3e}", output.steps, output.dt),
         };
-        println!(
+        print_line(&format!(
             "{file}: {} beads, {} integrator, {steps}; explicit bound {:.3e} set by {} \
              ({:.3e} explicit steps); effects: {}",
             output.beads,
@@ -55,14 +54,25 @@ pub fn simulate_cmd(scene_path: &Path, out: Option<&Path>, json: bool) -> Result
             output.stiffest_effect,
             output.explicit_steps,
             output.effects.join(", ")
-        );
-        println!(
+        ))?;
+        print_line(&format!(
             "wall time {:.3} s, {:.3e} bead-steps/s{}",
             output.wall_time_s,
             output.bead_steps_per_s,
             out.map(|d| format!("; observables in {}", d.join("observables.json").display()))
                 .unwrap_or_default()
-        );
+        ))?;
     }
     Ok(0)
+}
+
+/// One line on stdout; a closed pipe (`buckle simulate … | head`) ends the output quietly
+/// instead of panicking as `println!` would.
+fn print_line(line: &str) -> Result<()> {
+    match writeln!(std::io::stdout().lock(), "{line}") {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Error::failed(format!("stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
 }

@@ -184,8 +184,20 @@ mod tests {
             "L = 1.6 L_c must buckle: {max_deviation}"
         );
         let contact = out.observations.contact_times.as_ref().unwrap();
-        // The head starts 2σ from the apex, touching range ≈ 0.8σ: first contact near t ≈ 1.2.
+        // The head starts at (3, 1); the upper wall (y = x) is within the WCA cutoff
+        // 2^{1/6}/2 ≈ 0.56σ once (x − 1)/√2 < 0.56, i.e. after ≈ 1.2 time units.
         let t_contact = contact.head_first_contact.unwrap();
         assert!((0.8..1.6).contains(&t_contact), "{t_contact}");
+        // The head leaves the apex at t ≈ 60 as its comment says.
+        let escape = crate::simulate::runs::head_leaves_apex(
+            out.observations.head_apex_distance.as_ref().unwrap(),
+        )
+        .unwrap();
+        assert!((40.0..80.0).contains(&escape), "{escape}");
+        assert!(
+            out.steps < 20_000 && out.explicit_steps > 1e8,
+            "{}",
+            out.steps
+        );
     }
 }
