@@ -194,7 +194,7 @@ impl StepKind for BeadChainAccuracy {
     type Params = AccuracyParams;
     type Output = AccuracyTable;
     const NAME: &'static str = "bead_chain_accuracy";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     fn run(p: &AccuracyParams, ctx: &StepContext) -> Result<StepOutput<AccuracyTable>> {
         let gc = ctx

@@ -15,6 +15,9 @@
 //! columns hold the fill-in of row interchanges), so a row swap at elimination step `k` moves
 //! the entries of columns `k ..= k + kl + ku`, which both rows store.
 
+// Index loops are kept where a row or column of the band is read beside the vector it acts on.
+#![allow(clippy::needless_range_loop)]
+
 /// A square banded matrix that is factorised in place.
 #[derive(Debug, Clone)]
 pub struct BandedLu {

@@ -256,7 +256,7 @@ fn draw_lines(
                     anno.label(c.series.label.clone()).legend(move |(x, y)| {
                         let (on, off) = if dashed { DASH_PX } else { (24, 0) };
                         plotters::element::DashedPathElement::new(
-                            vec![(x, y), (x + 24, y)].into_iter(),
+                            vec![(x, y), (x + 24, y)],
                             on,
                             off,
                             colour.stroke_width(2),
