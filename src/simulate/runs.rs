@@ -27,14 +27,17 @@
 //! exceeded `threshold_deg`, default 10°) describes the figure's runs; near `L_c` growth is too
 //! slow for it to decide within a run (at 1.01·L_c the e-folding time is ≈ 4 `L_c/v₀`).
 //!
-//! Measured (paper scale, tolerance 10⁻³σ): stable at 62σ (rate −1.8·10⁻³ v₀/σ), unstable at
-//! 62.5σ; growth zero ≈ 62.3σ (−0.1 %); the rates agree with tolerance 10⁻⁵σ to 2 %.
+//! Measured (paper scale, default tolerance 10⁻⁴σ, every bead from 0.9 to 1.1·L_c): growth
+//! rate −1.8·10⁻³ v₀/σ at 62σ, +1.4·10⁻³ at 62.5σ, monotone along the grid; bracket
+//! [62σ, 62.5σ], midpoint 62.25σ (−0.19 %), growth zero 62.28σ (−0.14 %). Tolerance 10⁻³ →
+//! 10⁻⁵ changes the rates near `L_c` by ≈ 1 %.
 //!
 //! What a run shows. Below `L_c` the impact kicks the deviation to ≈ 2.5°; it stagnates, then
-//! relaxes (rate ∝ distance from `L_c`: slowly at 0.98·L_c, within ≈ 40 σ/v₀ at 0.79·L_c); the
+//! relaxes (rate ∝ distance from `L_c`: −9·10⁻³ v₀/σ at 0.98·L_c, −0.16 at 0.79·L_c); the
 //! 21-bead chain (0.16·L_c) is so stiff it stays straight to 0.1°. Above `L_c` the deviation
-//! grows; at 1.6·L_c the chain folds to ≈ 90° within one `L_c/v₀`, while its head leaves the
-//! apex and it slides out of the trap (recorded, see [`CollisionRun::head_leaves_apex`]).
+//! grows: at 1.01·L_c from 2.8° to 11° over 6 `L_c/v₀`; at 1.6·L_c past 60° within one
+//! `L_c/v₀`, when the head leaves the apex (t ≈ 60 σ/v₀) and the chain slides out of the
+//! trap and straightens (recorded, see [`CollisionRun::head_leaves_apex`]).
 //!
 //! Cost. Explicit stepping is limited by the bending stiffness `16κ_b/a²`: at the paper's
 //! `κ_b` the stable step is ≈ 10⁻⁶ and one run of the figure ≈ 10⁹ steps (hours). The implicit
