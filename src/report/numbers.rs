@@ -207,7 +207,7 @@ impl Table<'_> {
     fn bead_chain_rows(&mut self, paper: &PaperValues) {
         let k = keys::BEAD_CHAIN_ANALYTIC_LC;
         self.push(
-            "Bead chain: analytic Lc (scaled here, same L/Lc)".into(),
+            "Bead chain: analytic Lc".into(),
             "σ",
             Some(paper.bead_chain_analytic_lc_sigma.as_value()),
             self.value(k).map(Value::exact),

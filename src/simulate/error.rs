@@ -21,4 +21,13 @@ pub enum SimulateError {
     /// The state became non-finite: the time step is too large for the forces present.
     #[error("simulation blew up at step {step} (t = {time}): non-finite bead position; dt = {dt}")]
     NonFinite { step: u64, time: f64, dt: f64 },
+    /// The implicit integrator could not meet its tolerance with any step above the floor.
+    #[error(
+        "implicit step size fell to {dt:e} at t = {time} without meeting the tolerance \
+         (run.tolerance too small, or an explicit effect too stiff)"
+    )]
+    StepSizeUnderflow { time: f64, dt: f64 },
+    /// The linear system of a fixed implicit step (thermal noise) was singular.
+    #[error("singular implicit system at t = {time} (dt = {dt}); try a smaller run.dt")]
+    SingularStep { time: f64, dt: f64 },
 }

@@ -44,6 +44,17 @@ impl Wca {
         let s6 = s2 * s2 * s2;
         24.0 * self.epsilon * (2.0 * s6 * s6 - s6) / r2
     }
+    /// `d(force_over_r)/d(r²)`, for the exact contact Jacobian
+    /// `∂(φ(r²)·d)/∂d = φ I + 2φ'(r²) d dᵀ`; 0 beyond the cutoff.
+    #[inline]
+    pub fn force_over_r_slope(&self, r2: f64) -> f64 {
+        if r2 >= self.cutoff2 {
+            return 0.0;
+        }
+        let s2 = self.sigma * self.sigma / r2;
+        let s6 = s2 * s2 * s2;
+        24.0 * self.epsilon * (4.0 * s6 - 14.0 * s6 * s6) / (r2 * r2)
+    }
     /// `|dF/dr|` at distance `r`: the contact stiffness.
     pub fn stiffness_at(&self, r: f64) -> f64 {
         let s = self.sigma / r;
