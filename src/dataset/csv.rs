@@ -1,17 +1,25 @@
-//! Reading one CSV file of the dataset into a table of strings, and parsing its cells with
-//! errors that name file, line and column.
+//! Reading one CSV table of the dataset straight into typed rows, with errors that name file,
+//! line and column.
 //!
-//! polars reads the file with every column as `String` (`infer_schema_length = 0`), so no
-//! value is ever silently coerced; each cell is then parsed here. Before polars sees the
-//! bytes, a line scan checks that every record sits on exactly one line with the header's
-//! number of fields: this makes "row i" and "line i + 2" the same thing, so the line numbers
-//! in errors are true, and ragged rows are reported with their line instead of polars' generic
-//! message.
+//! The dialect is deliberately strict: UTF-8 (a leading byte-order mark is accepted and
+//! skipped, as spreadsheet programs write one), a header row naming exactly the schema's
+//! columns in any order, one record per line (`\n` or `\r\n`), `,` between fields, no quoting.
+//! One record per line makes "data row i" and "line i + 2" the same thing, so every line
+//! number in an error is the true one.
+//!
+//! Why this is written by hand on `std::io::BufRead` rather than with the `csv` crate or
+//! polars: for this dialect the parser is `read_until(b'\n')` plus `split(',')`, and what
+//! matters is the location of each defect. The `csv` crate silently skips blank lines and
+//! stamps a record with the position where reading started (before the skipped lines), so an
+//! error after a blank line would name the wrong line, and it ends records at a lone `\r`;
+//! polars with a typed schema coerces or fails with a message that names neither line nor
+//! column. Here each line is read once, its fields are borrowed, and each row is built
+//! directly from them by the table's schema (no table of strings in between), streaming: a
+//! million-row file never sits in memory as text.
 
-use std::io::Cursor;
+use std::fs::File;
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-
-use polars::prelude::{CsvReadOptions, DataFrame, SerReader};
 
 use super::error::DataIssue;
 use super::schema::Direction;
@@ -19,40 +27,108 @@ use super::schema::Direction;
 /// At most this many defects are reported per file; one more line says how many were cut.
 pub const MAX_ISSUES_PER_FILE: usize = 20;
 
-/// A CSV file read as strings, columns in the order the schema lists them.
-#[derive(Debug)]
-pub struct StringTable {
-    /// The file as named in errors (data directory joined with the relative path).
-    pub file: PathBuf,
-    names: Vec<&'static str>,
-    columns: Vec<Vec<Option<String>>>,
-    n_rows: usize,
+/// The widest table of the schema has 7 columns; a header must match the schema exactly, so
+/// no valid line has more fields than this.
+const MAX_COLUMNS: usize = 8;
+
+const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// The file line of data row `row` (0-based) of a file without defects; the header is line 1.
+pub fn data_line(row: usize) -> usize {
+    row + 2
 }
 
-impl StringTable {
-    pub fn n_rows(&self) -> usize {
-        self.n_rows
+/// A file's defects: at most [`MAX_ISSUES_PER_FILE`] kept, the rest counted.
+pub struct Issues {
+    file: PathBuf,
+    list: Vec<DataIssue>,
+    suppressed: usize,
+}
+
+impl Issues {
+    pub fn new(file: &Path) -> Self {
+        Self {
+            file: file.to_path_buf(),
+            list: Vec::new(),
+            suppressed: 0,
+        }
     }
 
-    /// The file line of data row `row` (0-based); the header is line 1.
-    pub fn line(row: usize) -> usize {
-        row + 2
+    pub fn push(&mut self, issue: DataIssue) {
+        if self.list.len() < MAX_ISSUES_PER_FILE {
+            self.list.push(issue);
+        } else {
+            self.suppressed += 1;
+        }
     }
 
-    fn cell(&self, row: usize, column: &str) -> Option<&str> {
-        let index = self.names.iter().position(|n| *n == column)?;
-        self.columns[index][row].as_deref()
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// The defects, with a last line saying how many more were found, if any.
+    pub fn finish(mut self) -> Vec<DataIssue> {
+        if self.suppressed > 0 {
+            let message = format!("{} further problems not shown", self.suppressed);
+            self.list.push(DataIssue::file(&self.file, message));
+        }
+        self.list
     }
 }
 
-/// Reads `<data_dir>/<rel>` and checks that its header holds exactly `columns` (any order).
-pub fn read_table(
+/// The cells of one data line, parsed by column name; a defective cell is recorded with its
+/// file, line and column and gives `None`.
+pub struct Cells<'a> {
+    file: &'a Path,
+    line: usize,
+    /// The line's fields in file (header) order.
+    fields: &'a [&'a str],
+    /// Schema column names and, for each, its field index in the file.
+    names: &'a [&'static str],
+    order: &'a [usize],
+    /// Where the next lookup starts: build functions ask in schema order, so this is a hit.
+    cursor: usize,
+    issues: &'a mut Issues,
+}
+
+impl Cells<'_> {
+    /// Parses the cell of `column` (a column of the table's schema) with `parse`.
+    pub fn get<T>(&mut self, column: &str, parse: fn(&str) -> Result<T, String>) -> Option<T> {
+        let k = if self.names.get(self.cursor) == Some(&column) {
+            self.cursor
+        } else {
+            self.names.iter().position(|n| *n == column)?
+        };
+        self.cursor = k + 1;
+        let raw = self.fields.get(self.order[k]).copied().unwrap_or("");
+        let result = if raw.is_empty() {
+            Err("empty value".to_string())
+        } else {
+            parse(raw.trim())
+        };
+        match result {
+            Ok(value) => Some(value),
+            Err(message) => {
+                let issue = DataIssue::at_cell(self.file, self.line, column, message);
+                self.issues.push(issue);
+                None
+            }
+        }
+    }
+}
+
+/// Reads `<data_dir>/<rel>`, whose header must hold exactly `columns` (any order), building
+/// one row per data line with `build`. The rows come back only when the file has no defect,
+/// so row `i` is line [`data_line`]`(i)` for the cross-row checks; otherwise every defect
+/// found (up to [`MAX_ISSUES_PER_FILE`]) comes back, in line order.
+pub fn read_table<T>(
     data_dir: &Path,
     rel: &str,
     columns: &[&'static str],
-) -> Result<StringTable, Vec<DataIssue>> {
+    mut build: impl FnMut(&mut Cells<'_>) -> Option<T>,
+) -> Result<Vec<T>, Vec<DataIssue>> {
     let path = data_dir.join(rel);
-    let bytes = std::fs::read(&path).map_err(|e| {
+    let file = File::open(&path).map_err(|e| {
         let message = if e.kind() == std::io::ErrorKind::NotFound {
             "file not found (it is required)".to_string()
         } else {
@@ -60,71 +136,103 @@ pub fn read_table(
         };
         vec![DataIssue::file(&path, message)]
     })?;
-    let header = scan_lines(&path, &bytes, columns)?;
-    let frame = CsvReadOptions::default()
-        .with_has_header(true)
-        .with_infer_schema_length(Some(0))
-        .into_reader_with_file_handle(Cursor::new(bytes))
-        .finish()
-        .map_err(|e| vec![DataIssue::file(&path, format!("cannot parse as CSV: {e}"))])?;
-    let mut table = StringTable {
-        file: path.clone(),
-        names: columns.to_vec(),
-        columns: Vec::with_capacity(columns.len()),
-        n_rows: frame.height(),
-    };
-    for name in columns {
-        table
-            .columns
-            .push(string_column(&frame, name).map_err(|e| vec![DataIssue::file(&path, e)])?);
-    }
-    if table.n_rows != header.data_lines {
+    let read_error = |e: std::io::Error| vec![DataIssue::file(&path, format!("cannot read: {e}"))];
+    let mut reader = BufReader::with_capacity(1 << 16, file);
+    let mut buf = Vec::with_capacity(256);
+
+    if reader.read_until(b'\n', &mut buf).map_err(read_error)? == 0 {
         return Err(vec![DataIssue::file(
             &path,
-            format!(
-                "polars read {} rows but the file has {} data lines",
-                table.n_rows, header.data_lines
-            ),
-        )]);
-    }
-    Ok(table)
-}
-
-fn string_column(frame: &DataFrame, name: &str) -> Result<Vec<Option<String>>, String> {
-    let column = frame.column(name).map_err(|e| e.to_string())?;
-    let strings = column.str().map_err(|e| e.to_string())?;
-    Ok(strings.iter().map(|v| v.map(str::to_string)).collect())
-}
-
-struct HeaderScan {
-    data_lines: usize,
-}
-
-/// Checks UTF-8, the header against the schema, and one record per line.
-fn scan_lines(path: &Path, bytes: &[u8], columns: &[&str]) -> Result<HeaderScan, Vec<DataIssue>> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|b| **b == b'\n')
-            .count()
-            + 1;
-        vec![DataIssue::at_line(path, line, "not valid UTF-8 text")]
-    })?;
-    let mut lines: Vec<&str> = text
-        .split('\n')
-        .map(|l| l.strip_suffix('\r').unwrap_or(l))
-        .collect();
-    if lines.last() == Some(&"") {
-        lines.pop();
-    }
-    let Some(header) = lines.first() else {
-        return Err(vec![DataIssue::file(
-            path,
             format!("empty file: expected the header {}", columns.join(",")),
         )]);
-    };
-    let mut issues = Vec::new();
+    }
+    let header_bytes = without_eol(&buf);
+    let header_bytes = header_bytes.strip_prefix(UTF8_BOM).unwrap_or(header_bytes);
+    let header = std::str::from_utf8(header_bytes)
+        .map_err(|_| vec![DataIssue::at_line(&path, 1, "not valid UTF-8 text")])?;
     let names: Vec<&str> = header.split(',').collect();
+    let header_issues = check_header(&path, &names, columns);
+    if !header_issues.is_empty() {
+        return Err(header_issues);
+    }
+    // The header holds exactly the schema's columns, so every lookup succeeds.
+    let order: Vec<usize> = columns
+        .iter()
+        .map(|c| names.iter().position(|n| n == c).unwrap_or(0))
+        .collect();
+    let width = names.len();
+    drop(names);
+
+    let mut issues = Issues::new(&path);
+    let mut rows = Vec::new();
+    let mut line = 1;
+    loop {
+        buf.clear();
+        if reader.read_until(b'\n', &mut buf).map_err(read_error)? == 0 {
+            break;
+        }
+        line += 1;
+        let Ok(text) = std::str::from_utf8(without_eol(&buf)) else {
+            // Past invalid UTF-8 the rest of the file cannot be trusted to be text.
+            issues.push(DataIssue::at_line(&path, line, "not valid UTF-8 text"));
+            return Err(issues.finish());
+        };
+        let problem = if text.is_empty() {
+            Some("empty line".to_string())
+        } else if text.contains('"') {
+            Some("quoted fields are not supported".to_string())
+        } else {
+            None
+        };
+        if let Some(message) = problem {
+            issues.push(DataIssue::at_line(&path, line, message));
+            continue;
+        }
+        let mut fields = [""; MAX_COLUMNS];
+        let mut n = 0;
+        for field in text.split(',') {
+            if let Some(slot) = fields.get_mut(n) {
+                *slot = field;
+            }
+            n += 1;
+        }
+        if n != width {
+            let message = format!("expected {width} fields, found {n}");
+            issues.push(DataIssue::at_line(&path, line, message));
+            continue;
+        }
+        let mut cells = Cells {
+            file: &path,
+            line,
+            fields: &fields[..n],
+            names: columns,
+            order: &order,
+            cursor: 0,
+            issues: &mut issues,
+        };
+        let row = build(&mut cells);
+        // Rows of a file with a defect are never returned, so they are not kept.
+        if let Some(row) = row
+            && issues.is_empty()
+        {
+            rows.push(row);
+        }
+    }
+    if issues.is_empty() {
+        Ok(rows)
+    } else {
+        Err(issues.finish())
+    }
+}
+
+fn without_eol(line: &[u8]) -> &[u8] {
+    let line = line.strip_suffix(b"\n").unwrap_or(line);
+    line.strip_suffix(b"\r").unwrap_or(line)
+}
+
+/// The header names each schema column exactly once and nothing else.
+fn check_header(path: &Path, names: &[&str], columns: &[&str]) -> Vec<DataIssue> {
+    let mut issues = Vec::new();
     for (i, name) in names.iter().enumerate() {
         if !columns.contains(name) {
             issues.push(DataIssue::at_cell(
@@ -147,104 +255,7 @@ fn scan_lines(path: &Path, bytes: &[u8], columns: &[&str]) -> Result<HeaderScan,
             ));
         }
     }
-    if !issues.is_empty() {
-        return Err(issues);
-    }
-    let mut suppressed = 0usize;
-    for (i, line) in lines.iter().enumerate().skip(1) {
-        let number = i + 1;
-        let problem = if line.is_empty() {
-            Some("empty line".to_string())
-        } else if line.contains('"') {
-            Some("quoted fields are not supported".to_string())
-        } else {
-            let n = line.split(',').count();
-            (n != names.len()).then(|| format!("expected {} fields, found {n}", names.len()))
-        };
-        if let Some(message) = problem {
-            if issues.len() < MAX_ISSUES_PER_FILE {
-                issues.push(DataIssue::at_line(path, number, message));
-            } else {
-                suppressed += 1;
-            }
-        }
-    }
-    note_suppressed(&mut issues, path, suppressed);
-    if issues.is_empty() {
-        Ok(HeaderScan {
-            data_lines: lines.len() - 1,
-        })
-    } else {
-        Err(issues)
-    }
-}
-
-fn note_suppressed(issues: &mut Vec<DataIssue>, path: &Path, suppressed: usize) {
-    if suppressed > 0 {
-        issues.push(DataIssue::file(
-            path,
-            format!("{suppressed} further problems not shown"),
-        ));
-    }
-}
-
-/// Parses the cells of one table, collecting located defects instead of stopping at the first.
-pub struct CellParser<'a> {
-    table: &'a StringTable,
-    issues: Vec<DataIssue>,
-    suppressed: usize,
-}
-
-impl<'a> CellParser<'a> {
-    pub fn new(table: &'a StringTable) -> Self {
-        Self {
-            table,
-            issues: Vec::new(),
-            suppressed: 0,
-        }
-    }
-
-    pub fn file(&self) -> &Path {
-        &self.table.file
-    }
-
-    /// Records a defect found by a cross-row check of the same file.
-    pub fn report(&mut self, issue: DataIssue) {
-        if self.issues.len() < MAX_ISSUES_PER_FILE {
-            self.issues.push(issue);
-        } else {
-            self.suppressed += 1;
-        }
-    }
-
-    /// Parses cell (`row`, `column`) with `parse`; on failure records the defect and gives None.
-    pub fn get<T>(
-        &mut self,
-        row: usize,
-        column: &str,
-        parse: fn(&str) -> Result<T, String>,
-    ) -> Option<T> {
-        let line = StringTable::line(row);
-        let result = match self.table.cell(row, column) {
-            None => Err("empty value".to_string()),
-            Some(raw) => parse(raw.trim()),
-        };
-        match result {
-            Ok(value) => Some(value),
-            Err(message) => {
-                let issue = DataIssue::at_cell(&self.table.file, line, column, message);
-                self.report(issue);
-                None
-            }
-        }
-    }
-
-    /// The collected defects (empty when the file is valid).
-    pub fn finish(mut self) -> Vec<DataIssue> {
-        let path = self.table.file.clone();
-        note_suppressed(&mut self.issues, &path, self.suppressed);
-        self.issues
-    }
+    issues
 }
 
 /// A non-empty identifier (filament, event, droplet, obstacle).
@@ -309,33 +320,44 @@ pub fn direction(raw: &str) -> Result<Direction, String> {
 mod tests {
     use super::*;
 
-    fn write(dir: &Path, name: &str, text: &str) {
+    fn write(dir: &Path, name: &str, text: &[u8]) {
         std::fs::write(dir.join(name), text).unwrap();
     }
 
+    /// Reads a two-column table (`a` an identifier, `b` a positive number) into pairs.
+    fn pairs(dir: &Path, name: &str) -> Result<Vec<(String, f64)>, Vec<String>> {
+        read_table(dir, name, &["a", "b"], |c| {
+            let a = c.get("a", identifier);
+            let b = c.get("b", positive);
+            Some((a?, b?))
+        })
+        .map_err(|issues| issues.iter().map(ToString::to_string).collect())
+    }
+
     #[test]
-    fn reads_strings_and_locates_bad_cells() {
+    fn reads_in_any_column_order_and_locates_bad_cells() {
         let dir = tempfile::tempdir().unwrap();
-        write(dir.path(), "t.csv", "b,a\n1,x\n-3,y\nNaN,z\n");
-        let table = read_table(dir.path(), "t.csv", &["a", "b"]).unwrap();
-        assert_eq!(table.n_rows(), 3);
-        let mut cells = CellParser::new(&table);
-        assert_eq!(cells.get(0, "b", positive), Some(1.0));
-        assert_eq!(cells.get(0, "a", identifier).as_deref(), Some("x"));
-        assert_eq!(cells.get(1, "b", positive), None);
-        assert_eq!(cells.get(2, "b", finite), None);
-        let issues = cells.finish();
-        let text: Vec<String> = issues.iter().map(ToString::to_string).collect();
+        write(dir.path(), "ok.csv", b"b,a\n1,x\n2.5,y\n");
+        assert_eq!(
+            pairs(dir.path(), "ok.csv").unwrap(),
+            [("x".to_string(), 1.0), ("y".to_string(), 2.5)]
+        );
+        write(dir.path(), "t.csv", b"b,a\n1,x\n-3,y\nNaN,\n");
+        let text = pairs(dir.path(), "t.csv").unwrap_err();
         assert!(text[0].ends_with("t.csv:3: column 'b': expected a positive number, got \"-3\""));
-        assert!(text[1].ends_with("t.csv:4: column 'b': expected a finite number, got \"NaN\""));
+        assert!(
+            text[1].ends_with("t.csv:4: column 'a': empty value"),
+            "{text:?}"
+        );
+        assert!(text[2].ends_with("t.csv:4: column 'b': expected a positive number, got \"NaN\""));
+        assert!(finite("NaN").unwrap_err().contains("finite"));
     }
 
     #[test]
     fn header_and_ragged_lines_are_located() {
         let dir = tempfile::tempdir().unwrap();
-        write(dir.path(), "h.csv", "a,c\n1,2\n");
-        let issues = read_table(dir.path(), "h.csv", &["a", "b"]).unwrap_err();
-        let text: Vec<String> = issues.iter().map(ToString::to_string).collect();
+        write(dir.path(), "h.csv", b"a,c\n1,2\n");
+        let text = pairs(dir.path(), "h.csv").unwrap_err();
         assert!(
             text.iter()
                 .any(|t| t
@@ -346,30 +368,39 @@ mod tests {
                 .any(|t| t.contains("h.csv:1: column 'b': missing column"))
         );
 
-        write(dir.path(), "r.csv", "a,b\n1,2\n1,2,3\n\n4,5\n");
-        let issues = read_table(dir.path(), "r.csv", &["a", "b"]).unwrap_err();
-        let text: Vec<String> = issues.iter().map(ToString::to_string).collect();
-        assert!(
-            text[0].ends_with("r.csv:3: expected 2 fields, found 3"),
-            "{text:?}"
-        );
-        assert!(text[1].ends_with("r.csv:4: empty line"), "{text:?}");
+        write(dir.path(), "r.csv", b"a,b\nx,2\nx,2,3\n\n\"y\",5\nz,1");
+        let text = pairs(dir.path(), "r.csv").unwrap_err();
+        assert_eq!(text.len(), 3, "{text:?}");
+        assert!(text[0].ends_with("r.csv:3: expected 2 fields, found 3"));
+        assert!(text[1].ends_with("r.csv:4: empty line"));
+        assert!(text[2].ends_with("r.csv:5: quoted fields are not supported"));
     }
 
     #[test]
-    fn empty_cells_and_crlf() {
+    fn crlf_bom_and_missing_final_newline() {
         let dir = tempfile::tempdir().unwrap();
-        write(dir.path(), "e.csv", "a,b\r\n1,\r\n2,3\r\n");
-        let table = read_table(dir.path(), "e.csv", &["a", "b"]).unwrap();
-        let mut cells = CellParser::new(&table);
-        assert_eq!(cells.get(0, "b", finite), None);
-        assert_eq!(cells.get(1, "b", finite), Some(3.0));
-        let issues = cells.finish();
-        assert!(
-            issues[0]
-                .to_string()
-                .ends_with("e.csv:2: column 'b': empty value")
-        );
+        write(dir.path(), "e.csv", b"\xEF\xBB\xBFa,b\r\nx,1\r\ny,3");
+        assert_eq!(pairs(dir.path(), "e.csv").unwrap().len(), 2);
+        write(dir.path(), "u.csv", b"a,b\nx,1\ny,\xff\n");
+        let text = pairs(dir.path(), "u.csv").unwrap_err();
+        assert_eq!(text.len(), 1);
+        assert!(text[0].ends_with("u.csv:3: not valid UTF-8 text"));
+        write(dir.path(), "empty.csv", b"");
+        let text = pairs(dir.path(), "empty.csv").unwrap_err();
+        assert!(text[0].ends_with("empty.csv: empty file: expected the header a,b"));
+    }
+
+    #[test]
+    fn issues_are_capped_and_the_rest_counted() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut text = b"a,b\n".to_vec();
+        for _ in 0..MAX_ISSUES_PER_FILE + 5 {
+            text.extend_from_slice(b"x,-1\n");
+        }
+        write(dir.path(), "many.csv", &text);
+        let text = pairs(dir.path(), "many.csv").unwrap_err();
+        assert_eq!(text.len(), MAX_ISSUES_PER_FILE + 1);
+        assert!(text[MAX_ISSUES_PER_FILE].ends_with("5 further problems not shown"));
     }
 
     #[test]

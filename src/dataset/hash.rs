@@ -3,39 +3,67 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
 use super::error::DatasetError;
 
 /// Lowercase hex sha256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    let digest = Sha256::digest(bytes);
-    let mut hex = String::with_capacity(64);
-    for byte in digest.iter() {
+    hex(&Sha256::digest(bytes))
+}
+
+/// Lowercase hex sha256 of the file at `path`, read in 64 KiB pieces (a large file never
+/// sits in memory whole).
+pub fn sha256_file(path: &Path) -> Result<String, DatasetError> {
+    let mut file = std::fs::File::open(path).map_err(|e| DatasetError::io(path, e))?;
+    let mut hasher = Sha256::new();
+    let mut buffer = vec![0u8; 1 << 16];
+    loop {
+        let n = file
+            .read(&mut buffer)
+            .map_err(|e| DatasetError::io(path, e))?;
+        if n == 0 {
+            break;
+        }
+        hasher.update(&buffer[..n]);
+    }
+    Ok(hex(&hasher.finalize()))
+}
+
+fn hex(digest: &[u8]) -> String {
+    let mut hex = String::with_capacity(2 * digest.len());
+    for byte in digest {
         // Writing to a String cannot fail.
         let _ = write!(hex, "{byte:02x}");
     }
     hex
 }
 
-/// Lowercase hex sha256 of the file at `path`.
-pub fn sha256_file(path: &Path) -> Result<String, DatasetError> {
-    let bytes = std::fs::read(path).map_err(|e| DatasetError::io(path, e))?;
-    Ok(sha256_hex(&bytes))
-}
-
 /// sha256 of every regular file under `data_dir`, keyed by its `/`-separated path relative to
 /// `data_dir`, sorted. Hidden entries (names starting with `.`, e.g. temporary directories of
 /// an interrupted write) are skipped.
 pub fn data_file_hashes(data_dir: &Path) -> Result<BTreeMap<String, String>, DatasetError> {
-    let mut hashes = BTreeMap::new();
-    walk(data_dir, "", &mut hashes)?;
-    Ok(hashes)
+    let mut files = Vec::new();
+    walk(data_dir, "", &mut files)?;
+    files
+        .into_par_iter()
+        .map(|(rel, path)| Ok((rel, sha256_file(&path)?)))
+        .collect()
 }
 
-fn walk(dir: &Path, prefix: &str, out: &mut BTreeMap<String, String>) -> Result<(), DatasetError> {
+/// The files [`data_file_hashes`] would hash, as sorted relative paths.
+pub fn data_files(data_dir: &Path) -> Result<Vec<String>, DatasetError> {
+    let mut files = Vec::new();
+    walk(data_dir, "", &mut files)?;
+    Ok(files.into_iter().map(|(rel, _)| rel).collect())
+}
+
+/// Every regular file below `dir` (symlinks followed), as (relative path, path), sorted.
+fn walk(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> Result<(), DatasetError> {
     let entries = std::fs::read_dir(dir).map_err(|e| DatasetError::io(dir, e))?;
     let mut names = Vec::new();
     for entry in entries {
@@ -60,7 +88,7 @@ fn walk(dir: &Path, prefix: &str, out: &mut BTreeMap<String, String>) -> Result<
         if meta.is_dir() {
             walk(&path, &rel, out)?;
         } else if meta.is_file() {
-            out.insert(rel, sha256_file(&path)?);
+            out.push((rel, path));
         }
     }
     Ok(())

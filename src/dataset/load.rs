@@ -5,14 +5,12 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::csv::read_table;
+use rayon::prelude::*;
+
 use super::error::{DataIssue, DatasetError};
 use super::hash::sha256_file;
 use super::manifest::{MANIFEST_FILE, Manifest, line_of, parse_sha256, read_manifest};
-use super::rows::{
-    BENDING_COLUMNS, BUCKLING_COLUMNS, CALIBRATION_COLUMNS, CONTOUR_COLUMNS, LENGTH_COLUMNS,
-    bending_rows, buckling_rows, calibration_rows, contour_rows, length_rows,
-};
+use super::rows::{bending_rows, buckling_rows, calibration_rows, contour_rows, length_rows};
 use super::schema::{CalibrationRow, SpeciesData, SpeciesEntry};
 use super::validate::{
     check_bending, check_buckling, check_calibration, check_contours, check_lengths,
@@ -48,26 +46,37 @@ impl Dataset {
 pub fn load_dataset(data_dir: &Path) -> Result<Dataset, DatasetError> {
     let manifest = read_manifest(data_dir)?;
     let manifest_text = std::fs::read_to_string(data_dir.join(MANIFEST_FILE)).unwrap_or_default();
-    let mut issues = verify_checksums(data_dir, &manifest);
-    let calibration = load_calibration(data_dir, &mut issues);
-    let mut species = Vec::with_capacity(manifest.species.len());
-    for entry in &manifest.species {
-        if data_dir.join(&entry.id).is_dir() {
-            species.extend(load_species(data_dir, entry, &mut issues));
-        } else {
-            let message = format!(
-                "species {:?}: folder {} not found",
-                entry.id,
-                data_dir.join(&entry.id).display()
-            );
-            let manifest_path = data_dir.join(MANIFEST_FILE);
-            issues.push(
-                match line_of(&manifest_text, &format!("id: {}", entry.id)) {
-                    Some(line) => DataIssue::at_line(manifest_path, line, message),
-                    None => DataIssue::file(manifest_path, message),
+    // Files are independent until the cross-file checks of one species, so checksums,
+    // calibration and each species are read in parallel; their defects are joined in a fixed
+    // order (checksums, calibration, species in manifest order), so the report is the same at
+    // any thread count.
+    let ((mut issues, (calibration, calibration_issues)), loaded) = rayon::join(
+        || {
+            rayon::join(
+                || verify_checksums(data_dir, &manifest),
+                || {
+                    let mut issues = Vec::new();
+                    (load_calibration(data_dir, &mut issues), issues)
                 },
-            );
-        }
+            )
+        },
+        || {
+            manifest
+                .species
+                .par_iter()
+                .map(|entry| {
+                    let mut issues = Vec::new();
+                    let data = load_species_entry(data_dir, &manifest_text, entry, &mut issues);
+                    (data, issues)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    issues.extend(calibration_issues);
+    let mut species = Vec::with_capacity(manifest.species.len());
+    for (data, found) in loaded {
+        species.extend(data);
+        issues.extend(found);
     }
     if issues.is_empty() {
         Ok(Dataset {
@@ -80,17 +89,34 @@ pub fn load_dataset(data_dir: &Path) -> Result<Dataset, DatasetError> {
     }
 }
 
+/// One species of the manifest: its folder must exist.
+fn load_species_entry(
+    data_dir: &Path,
+    manifest_text: &str,
+    entry: &SpeciesEntry,
+    issues: &mut Vec<DataIssue>,
+) -> Option<SpeciesData> {
+    if data_dir.join(&entry.id).is_dir() {
+        return load_species(data_dir, entry, issues);
+    }
+    let message = format!(
+        "species {:?}: folder {} not found",
+        entry.id,
+        data_dir.join(&entry.id).display()
+    );
+    let manifest_path = data_dir.join(MANIFEST_FILE);
+    issues.push(match line_of(manifest_text, &format!("id: {}", entry.id)) {
+        Some(line) => DataIssue::at_line(manifest_path, line, message),
+        None => DataIssue::file(manifest_path, message),
+    });
+    None
+}
+
 fn load_calibration(data_dir: &Path, issues: &mut Vec<DataIssue>) -> Option<Vec<CalibrationRow>> {
     if !data_dir.join(CALIBRATION_FILE).exists() {
         return None;
     }
-    let rows = read_rows(
-        data_dir,
-        CALIBRATION_FILE,
-        CALIBRATION_COLUMNS,
-        calibration_rows,
-        issues,
-    )?;
+    let rows = read_rows(data_dir, CALIBRATION_FILE, calibration_rows, issues)?;
     issues.extend(check_calibration(&data_dir.join(CALIBRATION_FILE), &rows));
     Some(rows)
 }
@@ -104,64 +130,52 @@ fn load_species(
     let rel = |file: &str| format!("{}/{file}", entry.id);
     let path = |file: &str| data_dir.join(rel(file));
 
-    let bending = read_rows(
-        data_dir,
-        &rel(BENDING_FILE),
-        BENDING_COLUMNS,
-        bending_rows,
-        issues,
-    )
-    .and_then(|rows| non_empty(data_dir, &rel(BENDING_FILE), rows, issues));
-    if let Some(rows) = &bending {
-        issues.extend(check_bending(&path(BENDING_FILE), rows));
+    // contours.csv is by far the largest file: it is read beside the others.
+    let ((bending, buckling, mut found), (contours, contour_issues)) = rayon::join(
+        || {
+            let mut found = Vec::new();
+            let bending = read_rows(data_dir, &rel(BENDING_FILE), bending_rows, &mut found)
+                .and_then(|rows| non_empty(data_dir, &rel(BENDING_FILE), rows, &mut found));
+            if let Some(rows) = &bending {
+                found.extend(check_bending(&path(BENDING_FILE), rows));
+            }
+            let mut buckling = read_rows(data_dir, &rel(BUCKLING_FILE), buckling_rows, &mut found)
+                .and_then(|rows| non_empty(data_dir, &rel(BUCKLING_FILE), rows, &mut found));
+            if let Some(rows) = &mut buckling {
+                found.extend(check_buckling(&path(BUCKLING_FILE), rows));
+                assign_observation_weights(rows);
+            }
+            (bending, buckling, found)
+        },
+        || {
+            let mut found = Vec::new();
+            let rows = if path(CONTOURS_FILE).exists() {
+                read_rows(data_dir, &rel(CONTOURS_FILE), contour_rows, &mut found)
+            } else {
+                None
+            };
+            (rows, found)
+        },
+    );
+    found.extend(contour_issues);
+    if let (Some(rows), Some(collisions)) = (&contours, &buckling) {
+        found.extend(check_contours(
+            &path(CONTOURS_FILE),
+            rows,
+            &path(BUCKLING_FILE),
+            collisions,
+        ));
     }
-    let mut buckling = read_rows(
-        data_dir,
-        &rel(BUCKLING_FILE),
-        BUCKLING_COLUMNS,
-        buckling_rows,
-        issues,
-    )
-    .and_then(|rows| non_empty(data_dir, &rel(BUCKLING_FILE), rows, issues));
-    if let Some(rows) = &mut buckling {
-        issues.extend(check_buckling(&path(BUCKLING_FILE), rows));
-        assign_observation_weights(rows);
-    }
-    let contours = if path(CONTOURS_FILE).exists() {
-        let rows = read_rows(
-            data_dir,
-            &rel(CONTOURS_FILE),
-            CONTOUR_COLUMNS,
-            contour_rows,
-            issues,
-        );
-        if let (Some(rows), Some(collisions)) = (&rows, &buckling) {
-            issues.extend(check_contours(
-                &path(CONTOURS_FILE),
-                rows,
-                &path(BUCKLING_FILE),
-                collisions,
-            ));
-        }
-        rows
-    } else {
-        None
-    };
     let lengths = if path(LENGTHS_FILE).exists() {
-        let rows = read_rows(
-            data_dir,
-            &rel(LENGTHS_FILE),
-            LENGTH_COLUMNS,
-            length_rows,
-            issues,
-        );
+        let rows = read_rows(data_dir, &rel(LENGTHS_FILE), length_rows, &mut found);
         if let Some(rows) = &rows {
-            issues.extend(check_lengths(&path(LENGTHS_FILE), rows));
+            found.extend(check_lengths(&path(LENGTHS_FILE), rows));
         }
         rows
     } else {
         None
     };
+    issues.extend(found);
     Some(SpeciesData {
         entry: entry.clone(),
         bending: bending?,
@@ -193,12 +207,10 @@ fn non_empty<T>(
 fn read_rows<T>(
     data_dir: &Path,
     rel: &str,
-    columns: &[&'static str],
-    parse: fn(&super::csv::StringTable) -> Result<Vec<T>, Vec<DataIssue>>,
+    read: fn(&Path, &str) -> Result<Vec<T>, Vec<DataIssue>>,
     issues: &mut Vec<DataIssue>,
 ) -> Option<Vec<T>> {
-    let result = read_table(data_dir, rel, columns).and_then(|table| parse(&table));
-    match result {
+    match read(data_dir, rel) {
         Ok(rows) => Some(rows),
         Err(found) => {
             issues.extend(found);
@@ -207,34 +219,35 @@ fn read_rows<T>(
     }
 }
 
-/// Every file listed under `checksums` exists and has that sha256.
+/// Every file listed under `checksums` exists and has that sha256 (files hashed in parallel,
+/// defects in the manifest's order).
 fn verify_checksums(data_dir: &Path, manifest: &Manifest) -> Vec<DataIssue> {
-    let mut issues = Vec::new();
-    for (rel, sum) in &manifest.checksums {
-        let path = data_dir.join(rel);
-        // Syntax was checked by `parse_manifest`.
-        let Some(expected) = parse_sha256(sum) else {
-            continue;
-        };
-        match sha256_file(&path) {
-            Ok(actual) if actual == expected => {}
-            Ok(actual) => issues.push(DataIssue::file(
-                &path,
-                format!(
-                    "checksum mismatch: {} lists sha256:{expected}, the file has sha256:{actual}",
-                    data_dir.join(MANIFEST_FILE).display()
-                ),
-            )),
-            Err(_) => issues.push(DataIssue::file(
-                &path,
-                format!(
-                    "listed in {} checksums but cannot be read",
-                    data_dir.join(MANIFEST_FILE).display()
-                ),
-            )),
-        }
-    }
-    issues
+    let listed: Vec<(&String, &String)> = manifest.checksums.iter().collect();
+    listed
+        .par_iter()
+        .filter_map(|(rel, sum)| {
+            let path = data_dir.join(rel);
+            // Syntax was checked by `parse_manifest`.
+            let expected = parse_sha256(sum)?;
+            match sha256_file(&path) {
+                Ok(actual) if actual == expected => None,
+                Ok(actual) => Some(DataIssue::file(
+                    &path,
+                    format!(
+                        "checksum mismatch: {} lists sha256:{expected}, the file has sha256:{actual}",
+                        data_dir.join(MANIFEST_FILE).display()
+                    ),
+                )),
+                Err(_) => Some(DataIssue::file(
+                    &path,
+                    format!(
+                        "listed in {} checksums but cannot be read",
+                        data_dir.join(MANIFEST_FILE).display()
+                    ),
+                )),
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::Path;
 
-use super::csv::StringTable;
+use super::csv::data_line;
 use super::error::DataIssue;
 use super::schema::{BendingRow, BucklingRow, CalibrationRow, ContourRow, Direction, LengthRow};
 
@@ -23,7 +23,7 @@ fn unique_ids<'a>(file: &Path, column: &str, ids: impl Iterator<Item = &'a str>)
     let mut first_line: HashMap<&str, usize> = HashMap::new();
     let mut issues = Vec::new();
     for (row, id) in ids.enumerate() {
-        let line = StringTable::line(row);
+        let line = data_line(row);
         if let Some(first) = first_line.insert(id, line) {
             first_line.insert(id, first);
             issues.push(DataIssue::at_cell(
@@ -52,7 +52,7 @@ pub fn check_bending(file: &Path, rows: &[BendingRow]) -> Vec<DataIssue> {
     let mut ramps: BTreeMap<(&str, &str, u8), Ramp> = BTreeMap::new();
     let mut issues = Vec::new();
     for (row, r) in rows.iter().enumerate() {
-        let line = StringTable::line(row);
+        let line = data_line(row);
         let key = (
             r.filament.as_str(),
             r.measurement.as_str(),
@@ -114,7 +114,7 @@ pub fn check_calibration(file: &Path, rows: &[CalibrationRow]) -> Vec<DataIssue>
     let mut droplets: BTreeMap<&str, (usize, f64, f64)> = BTreeMap::new();
     for (row, r) in rows.iter().enumerate() {
         let entry = droplets.entry(r.droplet.as_str()).or_insert((
-            StringTable::line(row),
+            data_line(row),
             f64::INFINITY,
             f64::NEG_INFINITY,
         ));
@@ -147,7 +147,7 @@ pub fn check_contours(
     let mut missing_reported: HashSet<&str> = HashSet::new();
     let mut issues = Vec::new();
     for (row, r) in rows.iter().enumerate() {
-        let line = StringTable::line(row);
+        let line = data_line(row);
         if !events.contains(r.event.as_str()) && missing_reported.insert(r.event.as_str()) {
             issues.push(DataIssue::at_cell(
                 file,
