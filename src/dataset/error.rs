@@ -13,6 +13,9 @@ pub struct DataIssue {
     pub line: Option<usize>,
     /// Column name (CSV) or key (YAML), when the defect sits in one.
     pub column: Option<String>,
+    /// 1-based character position in the line, where only a position names the defect
+    /// (e.g. the first alias of a YAML alias bomb): shown as `file:line:position`.
+    pub position: Option<usize>,
     pub message: String,
 }
 
@@ -22,6 +25,7 @@ impl DataIssue {
             file: file.into(),
             line: None,
             column: None,
+            position: None,
             message: message.into(),
         }
     }
@@ -31,7 +35,21 @@ impl DataIssue {
             file: file.into(),
             line: Some(line),
             column: None,
+            position: None,
             message: message.into(),
+        }
+    }
+
+    /// A defect at line `line`, character `position` (both 1-based).
+    pub fn at_position(
+        file: impl Into<PathBuf>,
+        line: usize,
+        position: usize,
+        message: impl Into<String>,
+    ) -> Self {
+        Self {
+            position: Some(position),
+            ..Self::at_line(file, line, message)
         }
     }
 
@@ -45,6 +63,7 @@ impl DataIssue {
             file: file.into(),
             line: Some(line),
             column: Some(column.to_string()),
+            position: None,
             message: message.into(),
         }
     }
@@ -55,6 +74,9 @@ impl fmt::Display for DataIssue {
         write!(f, "{}", self.file.display())?;
         if let Some(line) = self.line {
             write!(f, ":{line}")?;
+            if let Some(position) = self.position {
+                write!(f, ":{position}")?;
+            }
         }
         if let Some(column) = &self.column {
             write!(f, ": column '{column}'")?;

@@ -71,13 +71,8 @@ pub fn read_manifest(data_dir: &Path) -> Result<Manifest, DatasetError> {
 
 /// Parses manifest text; `path` is only used to name the file in errors.
 pub fn parse_manifest(text: &str, path: &Path) -> Result<Manifest, DatasetError> {
-    let manifest: Manifest = serde_yaml::from_str(text).map_err(|e| {
-        let issue = match e.location() {
-            Some(loc) => DataIssue::at_line(path, loc.line(), yaml_message(&e)),
-            None => DataIssue::file(path, yaml_message(&e)),
-        };
-        DatasetError::Invalid(vec![issue])
-    })?;
+    let manifest: Manifest = serde_yaml::from_str(text)
+        .map_err(|e| DatasetError::Invalid(vec![yaml_issue(&e, text, path)]))?;
     let mut issues = Vec::new();
     if manifest.species.is_empty() {
         issues.push(DataIssue::file(path, "no species listed under 'species'"));
@@ -132,6 +127,56 @@ pub fn parse_manifest(text: &str, path: &Path) -> Result<Manifest, DatasetError>
 /// values after a successful parse, so semantic errors are located by their text.
 pub fn line_of(text: &str, needle: &str) -> Option<usize> {
     text.lines().position(|l| l.contains(needle)).map(|i| i + 1)
+}
+
+/// A YAML error of `text` (the file `path`) as a located issue: at the line serde_yaml names,
+/// or, for an error it gives without a location, at line and position of the first alias.
+pub fn yaml_issue(e: &serde_yaml::Error, text: &str, path: &Path) -> DataIssue {
+    match (e.location(), yaml_error_location(e, text)) {
+        (Some(loc), _) => DataIssue::at_line(path, loc.line(), yaml_message(e)),
+        (None, Some((line, position))) => DataIssue::at_position(
+            path,
+            line,
+            position,
+            format!(
+                "{} (aliases from here on expand too far: an alias bomb?)",
+                yaml_message(e)
+            ),
+        ),
+        (None, None) => DataIssue::file(path, yaml_message(e)),
+    }
+}
+
+/// Line and column (1-based) of a YAML error: serde_yaml's, or where it gives none (its
+/// repetition limit, which stops an alias bomb, carries no location), the first alias.
+pub fn yaml_error_location(e: &serde_yaml::Error, text: &str) -> Option<(usize, usize)> {
+    match e.location() {
+        Some(loc) => Some((loc.line(), loc.column())),
+        None => first_alias(text),
+    }
+}
+
+/// The 1-based line and character position of the first YAML alias (`*name`) in `text`,
+/// skipping comments and quoted scalars. A lexical scan, used only to locate an error.
+pub fn first_alias(text: &str) -> Option<(usize, usize)> {
+    for (i, line) in text.lines().enumerate() {
+        let mut quote: Option<char> = None;
+        let mut previous = ' ';
+        for (position, c) in line.chars().enumerate() {
+            match quote {
+                Some(q) if c == q => quote = None,
+                Some(_) => {}
+                None if c == '#' && previous.is_whitespace() => break,
+                None if c == '\'' || c == '"' => quote = Some(c),
+                None if c == '*' && (previous.is_whitespace() || "[{,:-".contains(previous)) => {
+                    return Some((i + 1, position + 1));
+                }
+                None => {}
+            }
+            previous = c;
+        }
+    }
+    None
 }
 
 /// The lowercase hex digest of a `"sha256:<hex>"` checksum string.
@@ -193,6 +238,52 @@ checksums: {oscillatoria_lutea/buckling.csv: "sha256:0123456789abcdef0123456789a
         let msg = err.to_string();
         assert!(msg.starts_with("data/manifest.yaml:3: "), "{msg}");
         assert!(msg.contains("colour"), "{msg}");
+    }
+
+    /// A "billion laughs" document: nine levels of nine aliases each, `lol` × 9⁹ if expanded.
+    fn alias_bomb(key: &str) -> String {
+        let mut text = format!("{key}:\n  - &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n");
+        for (name, inner) in ["b", "c", "d", "e", "f", "g", "h", "i"]
+            .iter()
+            .zip(["a", "b", "c", "d", "e", "f", "g", "h"])
+        {
+            let refs = vec![format!("*{inner}"); 9].join(", ");
+            text.push_str(&format!("  - &{name} [{refs}]\n"));
+        }
+        text
+    }
+
+    /// serde_yaml stops the expansion by its repetition limit without a location (as when the
+    /// manifest is read for its species ids only); the first alias gives line and position.
+    #[test]
+    fn alias_bomb_is_located() {
+        let text = alias_bomb("defs") + "species: []\n";
+        let err = serde_yaml::from_str::<serde_yaml::Value>(&text).unwrap_err();
+        assert!(err.location().is_none(), "{err}");
+        assert_eq!(yaml_error_location(&err, &text), Some((3, 9)));
+        let issue = yaml_issue(&err, &text, Path::new("data/manifest.yaml"));
+        assert!(
+            issue
+                .to_string()
+                .starts_with("data/manifest.yaml:3:9: repetition limit exceeded"),
+            "{issue}"
+        );
+        // The full manifest refuses it at once, by the unknown key, with its line.
+        let err = parse_manifest(&text, Path::new("data/manifest.yaml")).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("data/manifest.yaml:1: unknown field `defs`")
+        );
+        let text = format!(
+            "dataset: x\nsource: {{kind: synthetic}}\n{}",
+            alias_bomb("species")
+        );
+        let err = parse_manifest(&text, Path::new("data/manifest.yaml")).unwrap_err();
+        assert!(
+            err.to_string().starts_with("data/manifest.yaml:4: "),
+            "{err}"
+        );
+        assert_eq!(first_alias("a: '*no' # *no\nb: [x, *y]\n"), Some((2, 8)));
     }
 
     #[test]
