@@ -1,11 +1,14 @@
-//! `buckle synthesize` (the committed synthetic stand-in) and `buckle fetch` (the DOI dataset).
+//! `buckle synthesize` (the committed synthetic stand-in), `buckle fetch` (the DOI dataset)
+//! and `buckle data pin` (re-pin the manifest's checksums after an intended edit).
 
 use std::io::IsTerminal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
 
+use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::dataset::{FetchProgress, fetch_with_progress, synthesize};
+use crate::dataset::{FetchOptions, FetchProgress, fetch_with, synthesize};
 use crate::error::{Error, Result};
 use crate::theory::critical_gamma;
 
@@ -27,7 +30,40 @@ pub fn synthesize_cmd(spec: &Path, out: &Path) -> Result<i32> {
     Ok(0)
 }
 
-pub fn fetch_cmd(url: &str, doi: &str, out: &Path) -> Result<i32> {
+/// `buckle fetch`.
+#[derive(Debug, Args)]
+pub struct FetchArgs {
+    #[arg(long, default_value = DATAVERSE_URL)]
+    pub url: String,
+    #[arg(long, default_value = DATASET_DOI)]
+    pub doi: String,
+    #[arg(long, default_value = "data")]
+    pub out: PathBuf,
+    /// Seconds to wait for a connection.
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    pub connect_timeout: f64,
+    /// Seconds without any data arriving before the server counts as stalled (a download that
+    /// keeps moving may take as long as it needs).
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    pub idle_timeout: f64,
+}
+
+fn seconds(name: &str, value: f64) -> Result<Duration> {
+    if value.is_finite() && value > 0.0 && value <= 86_400.0 {
+        Ok(Duration::from_secs_f64(value))
+    } else {
+        Err(Error::input(format!(
+            "--{name} {value}: expected seconds in (0, 86400]"
+        )))
+    }
+}
+
+pub fn fetch_cmd(args: &FetchArgs) -> Result<i32> {
+    let options = FetchOptions {
+        connect_timeout: seconds("connect-timeout", args.connect_timeout)?,
+        idle_timeout: seconds("idle-timeout", args.idle_timeout)?,
+    };
+    let (url, doi, out) = (&args.url, &args.doi, &args.out);
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = ProgressBar::new(0);
         if let Ok(s) = ProgressStyle::with_template("{msg} {bar:30} {bytes}/{total_bytes}") {
@@ -60,8 +96,12 @@ pub fn fetch_cmd(url: &str, doi: &str, out: &Path) -> Result<i32> {
         }
         (None, FetchProgress::Bytes { .. }) => {}
     };
-    let files = fetch_with_progress(url, doi, out, &mut progress)
-        .map_err(|e| Error::input(e.to_string()))?;
+    let files = fetch_with(url, doi, out, &options, &mut progress).map_err(|e| {
+        if let Some(b) = &bar {
+            b.finish_and_clear();
+        }
+        Error::input(e.to_string())
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -125,14 +125,7 @@ pub enum Command {
         out: PathBuf,
     },
     /// Download the published dataset (Dataverse API), verify checksums, write data/ atomically.
-    Fetch {
-        #[arg(long, default_value = data::DATAVERSE_URL)]
-        url: String,
-        #[arg(long, default_value = data::DATASET_DOI)]
-        doi: String,
-        #[arg(long, default_value = "data")]
-        out: PathBuf,
-    },
+    Fetch(data::FetchArgs),
     /// Run one simulation scene outside the workflow and print its cost.
     Simulate {
         scene: PathBuf,
@@ -198,6 +191,6 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             simulate::simulate_cmd(&scene, out.as_deref(), json)
         }
         Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
-        Command::Fetch { url, doi, out } => data::fetch_cmd(&url, &doi, &out),
+        Command::Fetch(args) => data::fetch_cmd(&args),
     }
 }

@@ -1,5 +1,5 @@
-//! The dataset: its schema, loading and validation, the synthetic stand-in generator, and the
-//! download of the published data (`../shared/DESIGN.md`, "Data").
+//! The dataset: its schema, loading and validation, the synthetic stand-in generator, the
+//! re-pinning of its checksums, and the download of the published data (`../shared/DESIGN.md`, "Data").
 //!
 //! Everything an analysis step reads comes through [`load_dataset`], which refuses malformed
 //! input with the file, line and column of each defect.
@@ -21,7 +21,7 @@ pub mod weights;
 
 pub use csv::MAX_ISSUES_PER_FILE;
 pub use error::{DataIssue, DatasetError};
-pub use fetch::{FetchProgress, FetchedFile, fetch, fetch_with_progress};
+pub use fetch::{FetchOptions, FetchProgress, FetchedFile, fetch, fetch_with, fetch_with_progress};
 pub use hash::data_file_hashes;
 pub use load::{Dataset, load_dataset};
 pub use manifest::{Manifest, Source, SourceKind};
