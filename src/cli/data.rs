@@ -5,10 +5,10 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use clap::Args;
+use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::dataset::{FetchOptions, FetchProgress, fetch_with, synthesize};
+use crate::dataset::{FetchOptions, FetchProgress, fetch_with, pin_checksums, synthesize};
 use crate::error::{Error, Result};
 use crate::theory::critical_gamma;
 
@@ -46,6 +46,52 @@ pub struct FetchArgs {
     /// keeps moving may take as long as it needs).
     #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
     pub idle_timeout: f64,
+}
+
+/// `buckle data …`.
+#[derive(Debug, Subcommand)]
+pub enum DataCommand {
+    /// Recompute data/manifest.yaml's checksums after an intended edit; say which changed.
+    Pin {
+        /// The data folder.
+        #[arg(long, default_value = "data")]
+        data: PathBuf,
+    },
+}
+
+pub fn data_cmd(command: &DataCommand) -> Result<i32> {
+    match command {
+        DataCommand::Pin { data } => pin_cmd(data),
+    }
+}
+
+fn pin_cmd(data: &Path) -> Result<i32> {
+    let report = pin_checksums(data).map_err(|e| Error::input(e.to_string()))?;
+    let manifest = data.join(crate::dataset::manifest::MANIFEST_FILE);
+    if report.is_empty() {
+        eprintln!(
+            "buckle: {}: every checksum matches; nothing changed",
+            manifest.display()
+        );
+        return Ok(0);
+    }
+    for (rel, old, new) in &report.changed {
+        println!("changed  {rel}  {old} → {new}");
+    }
+    for (rel, new) in &report.added {
+        println!("added    {rel}  {new}");
+    }
+    for (rel, old) in &report.removed {
+        println!("removed  {rel}  (was {old})");
+    }
+    eprintln!(
+        "buckle: pinned {}: {} changed, {} added, {} removed",
+        manifest.display(),
+        report.changed.len(),
+        report.added.len(),
+        report.removed.len()
+    );
+    Ok(0)
 }
 
 fn seconds(name: &str, value: f64) -> Result<Duration> {

@@ -126,6 +126,11 @@ pub enum Command {
     },
     /// Download the published dataset (Dataverse API), verify checksums, write data/ atomically.
     Fetch(data::FetchArgs),
+    /// Work on the dataset itself (`data pin`: re-pin the manifest's checksums).
+    Data {
+        #[command(subcommand)]
+        command: data::DataCommand,
+    },
     /// Run one simulation scene outside the workflow and print its cost.
     Simulate {
         scene: PathBuf,
@@ -192,5 +197,6 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
         }
         Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
         Command::Fetch(args) => data::fetch_cmd(&args),
+        Command::Data { command } => data::data_cmd(&command),
     }
 }

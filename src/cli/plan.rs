@@ -8,8 +8,9 @@ use crate::error::{Error, Result};
 
 pub fn plan(app: App, common: &Common, targets: &[String], json: bool) -> Result<i32> {
     let mut project = Project::locate(common)?;
-    // Planning hashes data files but does not need them validated.
     let engine = project.engine(common, (app.registry)(), Arc::new(()))?;
+    // Validated as `run` validates it, so plan and run refuse the same data the same way.
+    (app.environment)(&project.data_dir)?;
     let rows = engine.plan(targets)?;
     if json {
         println!(

@@ -13,6 +13,7 @@ pub mod fetch;
 pub mod hash;
 pub mod load;
 pub mod manifest;
+pub mod pin;
 pub mod rows;
 pub mod schema;
 pub mod synth;
@@ -25,4 +26,5 @@ pub use fetch::{FetchOptions, FetchProgress, FetchedFile, fetch, fetch_with, fet
 pub use hash::data_file_hashes;
 pub use load::{Dataset, load_dataset};
 pub use manifest::{Manifest, Source, SourceKind};
+pub use pin::{PinReport, pin_checksums};
 pub use synth::{SyntheticTruth, synthesize};
