@@ -86,25 +86,51 @@ pub struct Cells<'a> {
     /// Schema column names and, for each, its field index in the file.
     names: &'a [&'static str],
     order: &'a [usize],
-    /// Where the next lookup starts: build functions ask in schema order, so this is a hit.
+    /// The schema index the next `get` is expected to ask for.
     cursor: usize,
+    /// How `get` finds a column: see [`Lookup`].
+    lookup: Lookup,
     issues: &'a mut Issues,
+}
+
+/// A table's build function asks for the same columns in the same order on every line. The
+/// names are compared on the first line only; when they came in schema order, later lines
+/// take the columns by position (comparing names on every cell cost a tenth of the load).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Lookup {
+    /// First line: compare each name with the schema's next; `in_order` says if all matched.
+    Verify { in_order: bool },
+    /// The first line asked in schema order: take the next column.
+    Trust,
+    /// Out of order: find each name in the schema.
+    Search,
 }
 
 impl Cells<'_> {
     /// Parses the cell of `column` (a column of the table's schema) with `parse`.
     pub fn get<T>(&mut self, column: &str, parse: fn(&str) -> Result<T, String>) -> Option<T> {
-        let k = if self.names.get(self.cursor) == Some(&column) {
-            self.cursor
-        } else {
-            self.names.iter().position(|n| *n == column)?
+        let k = match self.lookup {
+            Lookup::Trust => self.cursor,
+            Lookup::Verify { .. } => {
+                if self.names.get(self.cursor) == Some(&column) {
+                    self.cursor
+                } else {
+                    self.lookup = Lookup::Verify { in_order: false };
+                    self.names.iter().position(|n| *n == column)?
+                }
+            }
+            Lookup::Search => self.names.iter().position(|n| *n == column)?,
         };
         self.cursor = k + 1;
         let raw = self.fields.get(self.order[k]).copied().unwrap_or("");
-        let result = if raw.is_empty() {
-            Err("empty value".to_string())
-        } else {
-            parse(raw.trim())
+        let bytes = raw.as_bytes();
+        let result = match (bytes.first(), bytes.last()) {
+            (None, _) => Err("empty value".to_string()),
+            // Most cells have nothing to trim, and `trim` costs as much as a number's parse.
+            (Some(first), Some(last)) if first.is_ascii_graphic() && last.is_ascii_graphic() => {
+                parse(raw)
+            }
+            _ => parse(raw.trim()),
         };
         match result {
             Ok(value) => Some(value),
@@ -166,6 +192,7 @@ pub fn read_table<T>(
     let mut issues = Issues::new(&path);
     let mut rows = Vec::new();
     let mut line = 1;
+    let mut lookup = Lookup::Verify { in_order: true };
     loop {
         buf.clear();
         if reader.read_until(b'\n', &mut buf).map_err(read_error)? == 0 {
@@ -188,14 +215,7 @@ pub fn read_table<T>(
             issues.push(DataIssue::at_line(&path, line, message));
             continue;
         }
-        let mut fields = [""; MAX_COLUMNS];
-        let mut n = 0;
-        for field in text.split(',') {
-            if let Some(slot) = fields.get_mut(n) {
-                *slot = field;
-            }
-            n += 1;
-        }
+        let (fields, n) = split_fields(text);
         if n != width {
             let message = format!("expected {width} fields, found {n}");
             issues.push(DataIssue::at_line(&path, line, message));
@@ -208,9 +228,15 @@ pub fn read_table<T>(
             names: columns,
             order: &order,
             cursor: 0,
+            lookup,
             issues: &mut issues,
         };
         let row = build(&mut cells);
+        lookup = match cells.lookup {
+            Lookup::Verify { in_order: true } => Lookup::Trust,
+            Lookup::Verify { in_order: false } => Lookup::Search,
+            settled => settled,
+        };
         // Rows of a file with a defect are never returned, so they are not kept.
         if let Some(row) = row
             && issues.is_empty()
@@ -223,6 +249,29 @@ pub fn read_table<T>(
     } else {
         Err(issues.finish())
     }
+}
+
+/// The `,`-separated fields of `text` (the first [`MAX_COLUMNS`]) and their count. A plain
+/// byte loop: fields are a few bytes long, where `str::split` spends more on its searcher
+/// than on the search.
+fn split_fields(text: &str) -> ([&str; MAX_COLUMNS], usize) {
+    let mut fields = [""; MAX_COLUMNS];
+    let mut n = 0;
+    let mut start = 0;
+    for (i, byte) in text.bytes().enumerate() {
+        if byte == b',' {
+            if let Some(slot) = fields.get_mut(n) {
+                // `,` is ASCII, so both ends are character boundaries.
+                *slot = &text[start..i];
+            }
+            n += 1;
+            start = i + 1;
+        }
+    }
+    if let Some(slot) = fields.get_mut(n) {
+        *slot = &text[start..];
+    }
+    (fields, n + 1)
 }
 
 fn without_eol(line: &[u8]) -> &[u8] {
@@ -401,6 +450,23 @@ mod tests {
         let text = pairs(dir.path(), "many.csv").unwrap_err();
         assert_eq!(text.len(), MAX_ISSUES_PER_FILE + 1);
         assert!(text[MAX_ISSUES_PER_FILE].ends_with("5 further problems not shown"));
+    }
+
+    /// A build function that asks out of schema order still gets the right cells.
+    #[test]
+    fn columns_asked_out_of_order_are_found_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path(), "o.csv", b"a,b\nx,1\ny,2\n");
+        let rows = read_table(dir.path(), "o.csv", &["a", "b"], |c| {
+            let b = c.get("b", positive);
+            let a = c.get("a", identifier);
+            Some((a?, b?))
+        })
+        .unwrap();
+        assert_eq!(rows, [("x".to_string(), 1.0), ("y".to_string(), 2.0)]);
+        assert_eq!(split_fields("a,,b").1, 3);
+        assert_eq!(split_fields("").1, 1);
+        assert_eq!(split_fields("1,2,3,4,5,6,7,8,9").1, 9);
     }
 
     #[test]

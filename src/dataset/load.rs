@@ -204,10 +204,13 @@ fn non_empty<T>(
     }
 }
 
+/// A table reader of `rows` (data folder, relative path → rows or their defects).
+type ReadTable<T> = fn(&Path, &str) -> Result<Vec<T>, Vec<DataIssue>>;
+
 fn read_rows<T>(
     data_dir: &Path,
     rel: &str,
-    read: fn(&Path, &str) -> Result<Vec<T>, Vec<DataIssue>>,
+    read: ReadTable<T>,
     issues: &mut Vec<DataIssue>,
 ) -> Option<Vec<T>> {
     match read(data_dir, rel) {

@@ -2,7 +2,9 @@
 //! contour points, contour events that exist. They run only on files whose cells all parsed,
 //! so row `i` is line `i + 2`.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::BTreeMap;
+
+use foldhash::{HashMap, HashMapExt, HashSet, HashSetExt};
 use std::path::Path;
 
 use super::csv::data_line;
@@ -20,7 +22,7 @@ pub fn check_lengths(file: &Path, rows: &[LengthRow]) -> Vec<DataIssue> {
 }
 
 fn unique_ids<'a>(file: &Path, column: &str, ids: impl Iterator<Item = &'a str>) -> Vec<DataIssue> {
-    let mut first_line: HashMap<&str, usize> = HashMap::new();
+    let mut first_line: HashMap<&str, usize> = HashMap::with_capacity(ids.size_hint().0);
     let mut issues = Vec::new();
     for (row, id) in ids.enumerate() {
         let line = data_line(row);
@@ -142,23 +144,41 @@ pub fn check_contours(
     buckling_file: &Path,
     buckling: &[BucklingRow],
 ) -> Vec<DataIssue> {
-    let events: HashSet<&str> = buckling.iter().map(|r| r.event.as_str()).collect();
+    let mut events: HashSet<&str> = HashSet::with_capacity(buckling.len());
+    events.extend(buckling.iter().map(|r| r.event.as_str()));
     let mut next_point: HashMap<(&str, u32), (u32, f64)> = HashMap::new();
     let mut missing_reported: HashSet<&str> = HashSet::new();
     let mut issues = Vec::new();
+    // Rows of one (event, frame) are usually consecutive: the state of the current one is
+    // kept here and goes to the map only when another begins (hashing every row cost more
+    // than the rest of the check).
+    let mut current: Option<(&str, u32)> = None;
+    let mut state = (0u32, 0.0f64);
+    let mut known_event: Option<&str> = None;
     for (row, r) in rows.iter().enumerate() {
         let line = data_line(row);
-        if !events.contains(r.event.as_str()) && missing_reported.insert(r.event.as_str()) {
-            issues.push(DataIssue::at_cell(
-                file,
-                line,
-                "event",
-                format!("event {:?} is not in {}", r.event, buckling_file.display()),
-            ));
+        let event = r.event.as_str();
+        if known_event != Some(event) {
+            if events.contains(event) {
+                known_event = Some(event);
+            } else if missing_reported.insert(event) {
+                issues.push(DataIssue::at_cell(
+                    file,
+                    line,
+                    "event",
+                    format!("event {:?} is not in {}", r.event, buckling_file.display()),
+                ));
+            }
         }
-        let (expected, time_s) = next_point
-            .entry((r.event.as_str(), r.frame))
-            .or_insert((0, r.time_s));
+        let key = (event, r.frame);
+        if current != Some(key) {
+            if let Some(previous) = current {
+                next_point.insert(previous, state);
+            }
+            state = next_point.get(&key).copied().unwrap_or((0, r.time_s));
+            current = Some(key);
+        }
+        let (expected, time_s) = &mut state;
         if r.point != *expected {
             issues.push(DataIssue::at_cell(
                 file,

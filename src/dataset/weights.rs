@@ -5,13 +5,13 @@
 //! `i`, so that every filament counts once and the estimate represents the population rather
 //! than the frequently caught filaments.
 
-use std::collections::HashMap;
+use foldhash::{HashMap, HashMapExt};
 
 use super::schema::BucklingRow;
 
 /// Sets `weight = 1/N_i` on every row, `N_i` = rows with the same `filament`.
 pub fn assign_observation_weights(rows: &mut [BucklingRow]) {
-    let mut counts: HashMap<&str, usize> = HashMap::new();
+    let mut counts: HashMap<&str, usize> = HashMap::with_capacity(rows.len());
     for row in rows.iter() {
         *counts.entry(row.filament.as_str()).or_default() += 1;
     }
