@@ -84,13 +84,11 @@ pub enum Command {
         out: PathBuf,
     },
     /// Download the published dataset (Dataverse API), verify checksums, write data/ atomically.
-    Fetch {
-        #[arg(long, default_value = data::DATAVERSE_URL)]
-        url: String,
-        #[arg(long, default_value = data::DATASET_DOI)]
-        doi: String,
-        #[arg(long, default_value = "data")]
-        out: PathBuf,
+    Fetch(data::FetchArgs),
+    /// Work on the dataset itself (`data pin`: re-pin the manifest's checksums).
+    Data {
+        #[command(subcommand)]
+        command: data::DataCommand,
     },
     /// Run one simulation scene outside the workflow and print its cost.
     Simulate {
@@ -153,6 +151,7 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             simulate::simulate_cmd(&scene, out.as_deref(), json)
         }
         Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
-        Command::Fetch { url, doi, out } => data::fetch_cmd(&url, &doi, &out),
+        Command::Fetch(args) => data::fetch_cmd(&args),
+        Command::Data { command } => data::data_cmd(&command),
     }
 }

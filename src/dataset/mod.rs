@@ -1,6 +1,6 @@
-//! The dataset: its schema, loading and validation, and the download of the published data
-//! (`../shared/DESIGN.md`, "Data"). The synthetic stand-in generator lives above it, in
-//! `crate::synth`.
+//! The dataset: its schema, loading and validation, the re-pinning of its checksums, and the
+//! download of the published data (`../shared/DESIGN.md`, "Data"). The synthetic stand-in
+//! generator lives above it, in `crate::synth`.
 //!
 //! Everything an analysis step reads comes through [`load_dataset`], which refuses malformed
 //! input with the file, line and column of each defect.
@@ -14,6 +14,7 @@ pub mod fetch;
 pub mod hash;
 pub mod load;
 pub mod manifest;
+pub mod pin;
 pub mod rows;
 pub mod schema;
 pub mod validate;
@@ -21,7 +22,8 @@ pub mod weights;
 
 pub use csv::MAX_ISSUES_PER_FILE;
 pub use error::{DataIssue, DatasetError};
-pub use fetch::{FetchProgress, FetchedFile, fetch, fetch_with_progress};
+pub use fetch::{FetchOptions, FetchProgress, FetchedFile, fetch, fetch_with, fetch_with_progress};
 pub use hash::data_file_hashes;
 pub use load::{Dataset, load_dataset};
 pub use manifest::{Manifest, Source, SourceKind};
+pub use pin::{PinReport, pin_checksums};
