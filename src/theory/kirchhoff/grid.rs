@@ -35,12 +35,12 @@ pub struct Discretisation {
 /// Scratch space for [`Discretisation::rhs`] (no allocation per evaluation).
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
-    c: Vec<f64>,
-    s: Vec<f64>,
-    r: Vec<f64>,
-    q: Vec<f64>,
+    pub(super) c: Vec<f64>,
+    pub(super) s: Vec<f64>,
+    pub(super) r: Vec<f64>,
+    pub(super) q: Vec<f64>,
     diag: Vec<f64>,
-    upper: Vec<f64>,
+    pub(super) upper: Vec<f64>,
 }
 
 impl Workspace {
@@ -72,7 +72,7 @@ impl Discretisation {
     }
 
     /// Diagonal of h²K: 1 at the head (Neumann), 3 at the tail (Dirichlet half cell), 2 inside.
-    fn k_diag(&self, i: usize) -> f64 {
+    pub(super) fn k_diag(&self, i: usize) -> f64 {
         if self.n == 1 {
             2.0
         } else if i == 0 {

@@ -10,15 +10,21 @@
 //! The rigid rotation φ = const is exactly neutral for every Γ.
 //!
 //! - [`grid`]: the method-of-lines discretisation and its O(n) right-hand side;
+//! - [`jacobian`]: the analytic Jacobian of that right-hand side, applied in O(n);
+//! - [`stage`]: the O(n) banded solve of a Rosenbrock stage (I − γhJ)k = g;
 //! - [`stability`]: growth rate λ(Γ) and mode of the linearised discrete equation;
+//! - [`band`]: band LU and symmetric band inertia, for the linear-mode search;
 //! - [`ros2`]: the stiff time integrator;
 //! - [`run`]: one buckling run from the linear mode to a head angle of 90°.
 
+pub mod band;
 pub mod grid;
+pub mod jacobian;
 pub mod ros2;
 pub mod run;
 pub mod stability;
-pub use run::{BucklingRun, RunOptions, RunStatus, buckling_run};
+pub mod stage;
+pub use run::{BucklingRun, RunOptions, RunStatus, StageMethod, buckling_run};
 pub use stability::{LinearMode, linear_mode};
 
 pub use grid::Discretisation;

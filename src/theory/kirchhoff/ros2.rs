@@ -9,14 +9,19 @@
 //! up to ~16/h⁴ ≈ 3e8 at n = 64) and the Γ term adds a second-order part ~Γ/h², while the
 //! interesting growth rates are 1e0–1e6: explicit methods are useless, and an L-stable one-step
 //! method damps the fast modes without step-size ringing. Being a W-method it keeps order 2
-//! for any matrix J, so a finite-difference Jacobian (n evaluations of the O(n) right-hand
-//! side) is enough; one LU per step and no Newton iteration (no convergence failures to handle).
+//! for any matrix J, so a Jacobian may be reused over several steps; one factorisation per
+//! step size and no Newton iteration (no convergence failures to handle).
+//!
+//! The linear algebra of the stages, (I − γhJ)k = g, is a [`StageSolver`]: the Kirchhoff
+//! runs use the analytic Jacobian and the O(n) banded stage solve of `stage.rs`
+//! ([`BandedKirchhoff`]); [`DenseFiniteDifference`] (a finite-difference Jacobian, n
+//! right-hand sides, and a dense LU, O(n³)) is kept as the reference the tests compare with.
 //! Crates considered (docs.rs, diffsol 0.10): diffsol offers BDF and ESDIRK with error control,
-//! dense output and semi-explicit DAEs with sparse Jacobians; it could in principle take the
-//! banded auxiliary-variable form of this problem, but it is not a dependency of the crate
-//! (it pulls faer, nalgebra-sparse and petgraph, a heavy generic compile), and in the plain ODE
-//! form used here the Jacobian is dense (tail integrals, Green's matrix), so it would do the same
-//! dense LU as this ~60-line method. Hence hand-written.
+//! dense output and semi-explicit DAEs with sparse Jacobians; it could take the banded
+//! auxiliary-variable form of `stage.rs`, but only as a 5n-dimensional DAE with a general sparse
+//! LU, it is not a dependency of the crate (it pulls faer, nalgebra-sparse and petgraph, a heavy
+//! generic compile), and it would change the integrator whose step sequence the library was
+//! validated with. Hence hand-written (~60 lines).
 //!
 //! Error control (where it happens: [`Ros2::step`]): err = ‖yₙ₊₁ − ŷ‖∞ / (rtol·max(‖yₙ‖∞, ‖yₙ₊₁‖∞)),
 //! a norm-relative test, because the state starts at amplitude 1e-8…1e-3 and only its shape and
@@ -26,6 +31,8 @@
 // Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
 #![allow(clippy::needless_range_loop)]
 
+use super::grid::Discretisation;
+use super::stage::BandedStage;
 use crate::theory::TheoryError;
 use nalgebra::{DMatrix, DVector};
 
@@ -35,50 +42,43 @@ pub trait OdeSystem {
     fn rhs(&mut self, y: &[f64], dy: &mut [f64]);
 }
 
-const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
-
-/// The result of one attempted step.
-#[derive(Clone, Debug)]
-pub struct StepOutcome {
-    pub y_new: Vec<f64>,
-    /// Error estimate in units of the tolerance (accept if ≤ 1).
-    pub error: f64,
+/// The linear algebra of a Rosenbrock stage: (I − εJ)k = g with J frozen at some state.
+pub trait StageSolver {
+    /// Freezes J at y (with f(y) = fy); returns the right-hand-side evaluations it spent.
+    fn freeze(&mut self, sys: &mut dyn OdeSystem, y: &[f64], fy: &[f64]) -> usize;
+    /// Factorises I − εJ.
+    fn factorise(&mut self, eps: f64) -> Result<(), TheoryError>;
+    /// k = (I − εJ)⁻¹ g with the last factorisation.
+    fn solve(&mut self, g: &[f64], k: &mut [f64]) -> Result<(), TheoryError>;
 }
 
-/// ROS2 with its finite-difference Jacobian; counts evaluations.
+/// The reference: J_:j = (f(y + δe_j) − f(y))/δ, δ = 1e-7·max(1, |y_j|), and a dense LU.
 #[derive(Clone, Debug)]
-pub struct Ros2 {
-    pub rtol: f64,
-    pub rhs_evaluations: usize,
-    pub jacobians: usize,
-    /// Steps the current Jacobian may be reused for (W-method: order is kept with any matrix).
-    pub max_jacobian_age: usize,
-    pub lu_factorisations: usize,
+pub struct DenseFiniteDifference {
     jac: DMatrix<f64>,
-    jacobian_age: usize,
-    lu: Option<(f64, nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>)>,
+    lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
     tmp_y: Vec<f64>,
     tmp_f: Vec<f64>,
 }
 
-impl Ros2 {
-    pub fn new(n: usize, rtol: f64) -> Self {
-        Ros2 {
-            rtol,
-            rhs_evaluations: 0,
-            jacobians: 0,
-            max_jacobian_age: 1,
-            lu_factorisations: 0,
+impl DenseFiniteDifference {
+    pub fn new(n: usize) -> Self {
+        DenseFiniteDifference {
             jac: DMatrix::zeros(n, n),
-            jacobian_age: usize::MAX,
             lu: None,
             tmp_y: vec![0.0; n],
             tmp_f: vec![0.0; n],
         }
     }
 
-    /// Finite-difference Jacobian J_:j = (f(y + δe_j) − f(y))/δ, δ = 1e-7·max(1, |y_j|).
-    fn jacobian(&mut self, sys: &mut dyn OdeSystem, y: &[f64], fy: &[f64]) {
+    /// The last frozen Jacobian.
+    pub fn jacobian(&self) -> &DMatrix<f64> {
+        &self.jac
+    }
+}
+
+impl StageSolver for DenseFiniteDifference {
+    fn freeze(&mut self, sys: &mut dyn OdeSystem, y: &[f64], fy: &[f64]) -> usize {
         let n = y.len();
         self.tmp_y.copy_from_slice(y);
         for j in 0..n {
@@ -90,8 +90,103 @@ impl Ros2 {
             }
             self.tmp_y[j] = y[j];
         }
-        self.rhs_evaluations += n;
-        self.jacobians += 1;
+        self.lu = None;
+        n
+    }
+
+    fn factorise(&mut self, eps: f64) -> Result<(), TheoryError> {
+        let n = self.jac.nrows();
+        let mut w = &self.jac * (-eps);
+        for i in 0..n {
+            w[(i, i)] += 1.0;
+        }
+        self.lu = Some(w.lu());
+        Ok(())
+    }
+
+    fn solve(&mut self, g: &[f64], k: &mut [f64]) -> Result<(), TheoryError> {
+        let lu = self
+            .lu
+            .as_ref()
+            .ok_or_else(|| TheoryError::LinearAlgebra("no factorisation".into()))?;
+        let x = lu
+            .solve(&DVector::from_column_slice(g))
+            .ok_or_else(|| TheoryError::LinearAlgebra("singular I − γhJ".into()))?;
+        k.copy_from_slice(x.as_slice());
+        Ok(())
+    }
+}
+
+/// The Kirchhoff stage solver: analytic Jacobian, O(n) banded solve (`stage.rs`).
+#[derive(Clone, Debug)]
+pub struct BandedKirchhoff(pub BandedStage);
+
+impl BandedKirchhoff {
+    pub fn new(d: &Discretisation) -> Self {
+        BandedKirchhoff(BandedStage::new(d))
+    }
+}
+
+impl StageSolver for BandedKirchhoff {
+    fn freeze(&mut self, _sys: &mut dyn OdeSystem, y: &[f64], _fy: &[f64]) -> usize {
+        // The frozen state needs the right-hand side's intermediates (q, τ), hence one more
+        // evaluation of it rather than reusing fy.
+        self.0.freeze(y);
+        1
+    }
+    fn factorise(&mut self, eps: f64) -> Result<(), TheoryError> {
+        self.0.factorise(eps)
+    }
+    fn solve(&mut self, g: &[f64], k: &mut [f64]) -> Result<(), TheoryError> {
+        self.0.solve(g, k)
+    }
+}
+
+const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+/// ROS2 with a stage solver; counts evaluations.
+#[derive(Clone, Debug)]
+pub struct Ros2<L: StageSolver = DenseFiniteDifference> {
+    pub rtol: f64,
+    pub rhs_evaluations: usize,
+    pub jacobians: usize,
+    /// Steps the current Jacobian may be reused for (W-method: order is kept with any matrix).
+    pub max_jacobian_age: usize,
+    pub lu_factorisations: usize,
+    pub solver: L,
+    jacobian_age: usize,
+    factorised_h: Option<f64>,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    tmp_y: Vec<f64>,
+    tmp_f: Vec<f64>,
+    y_new: Vec<f64>,
+}
+
+impl Ros2<DenseFiniteDifference> {
+    /// ROS2 with the dense finite-difference reference solver.
+    pub fn new(n: usize, rtol: f64) -> Self {
+        Ros2::with_solver(n, rtol, DenseFiniteDifference::new(n))
+    }
+}
+
+impl<L: StageSolver> Ros2<L> {
+    pub fn with_solver(n: usize, rtol: f64, solver: L) -> Self {
+        Ros2 {
+            rtol,
+            rhs_evaluations: 0,
+            jacobians: 0,
+            max_jacobian_age: 1,
+            lu_factorisations: 0,
+            solver,
+            jacobian_age: usize::MAX,
+            factorised_h: None,
+            k1: vec![0.0; n],
+            k2: vec![0.0; n],
+            tmp_y: vec![0.0; n],
+            tmp_f: vec![0.0; n],
+            y_new: vec![0.0; n],
+        }
     }
 
     /// Forces a fresh Jacobian at the next step (after a rejection).
@@ -99,60 +194,61 @@ impl Ros2 {
         self.jacobian_age = usize::MAX;
     }
 
-    /// One ROS2 step of size h from y with f(y) = fy.
+    /// The solution of the last attempted step.
+    pub fn y_new(&self) -> &[f64] {
+        &self.y_new
+    }
+
+    /// Swaps the last step's solution into `y` (no copy).
+    pub fn take_y_new(&mut self, y: &mut Vec<f64>) {
+        std::mem::swap(&mut self.y_new, y);
+    }
+
+    /// One ROS2 step of size h from y with f(y) = fy; the solution is in [`Self::y_new`] and
+    /// the returned value is the error estimate in units of the tolerance (accept if ≤ 1).
     pub fn step(
         &mut self,
         sys: &mut dyn OdeSystem,
         y: &[f64],
         fy: &[f64],
         h: f64,
-    ) -> Result<StepOutcome, TheoryError> {
+    ) -> Result<f64, TheoryError> {
         let n = y.len();
         // Jacobian reuse: a fresh J every `max_jacobian_age` steps; W = I − γhJ refactorised
         // whenever J or h changed. Accuracy does not depend on J (W-method), only stability
         // does, and J changes slowly (it is invariant under rigid rotation, depends on shape).
         if self.jacobian_age >= self.max_jacobian_age {
-            self.jacobian(sys, y, fy);
+            self.rhs_evaluations += self.solver.freeze(sys, y, fy);
+            self.jacobians += 1;
             self.jacobian_age = 0;
-            self.lu = None;
+            self.factorised_h = None;
         }
         self.jacobian_age += 1;
-        if self.lu.as_ref().is_none_or(|(h_lu, _)| *h_lu != h) {
-            let mut w = &self.jac * (-GAMMA * h);
-            for i in 0..n {
-                w[(i, i)] += 1.0;
-            }
-            self.lu = Some((h, w.lu()));
+        if self.factorised_h != Some(h) {
+            self.solver.factorise(GAMMA * h)?;
+            self.factorised_h = Some(h);
             self.lu_factorisations += 1;
         }
-        let Some((_, lu)) = self.lu.as_ref() else {
-            return Err(TheoryError::LinearAlgebra("no factorisation".into()));
-        };
-        let k1 = lu
-            .solve(&DVector::from_column_slice(fy))
-            .ok_or_else(|| TheoryError::LinearAlgebra("singular I − γhJ".into()))?;
+        self.solver.solve(fy, &mut self.k1)?;
         for i in 0..n {
-            self.tmp_y[i] = y[i] + h * k1[i];
+            self.tmp_y[i] = y[i] + h * self.k1[i];
         }
         sys.rhs(&self.tmp_y, &mut self.tmp_f);
         self.rhs_evaluations += 1;
-        let b2 = DVector::from_fn(n, |i, _| self.tmp_f[i] - 2.0 * k1[i]);
-        let k2 = lu
-            .solve(&b2)
-            .ok_or_else(|| TheoryError::LinearAlgebra("singular I − γhJ".into()))?;
-        let mut y_new = vec![0.0; n];
+        for i in 0..n {
+            self.tmp_f[i] -= 2.0 * self.k1[i];
+        }
+        self.solver.solve(&self.tmp_f, &mut self.k2)?;
         let mut err_max = 0.0f64;
         let mut y_max = 0.0f64;
         for i in 0..n {
-            y_new[i] = y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
-            err_max = err_max.max((0.5 * h * (k1[i] + k2[i])).abs());
-            y_max = y_max.max(y[i].abs()).max(y_new[i].abs());
+            let (k1, k2) = (self.k1[i], self.k2[i]);
+            self.y_new[i] = y[i] + h * (1.5 * k1 + 0.5 * k2);
+            err_max = err_max.max((0.5 * h * (k1 + k2)).abs());
+            y_max = y_max.max(y[i].abs()).max(self.y_new[i].abs());
         }
         let error = err_max / (self.rtol * y_max);
-        Ok(StepOutcome {
-            y_new,
-            error: if error.is_nan() { f64::INFINITY } else { error },
-        })
+        Ok(if error.is_nan() { f64::INFINITY } else { error })
     }
 }
 
@@ -191,7 +287,8 @@ mod tests {
             let mut f = vec![0.0; 2];
             for _ in 0..steps {
                 Diag.rhs(&y, &mut f);
-                y = r.step(&mut Diag, &y, &f, h).unwrap().y_new;
+                r.step(&mut Diag, &y, &f, h).unwrap();
+                y = r.y_new().to_vec();
             }
             y
         };

@@ -12,9 +12,20 @@
 //! within `max_steps` steps or before t = `max_time_growth_units`/λ (slow growth just above Γc).
 
 use super::grid::{Discretisation, Workspace};
-use super::ros2::{OdeSystem, Ros2, step_factor};
+use super::ros2::{BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor};
 use super::stability::linear_mode;
 use crate::theory::TheoryError;
+
+/// How the Rosenbrock stages get their Jacobian and solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StageMethod {
+    /// The analytic Jacobian and the O(n) banded stage solve (`stage.rs`).
+    #[default]
+    AnalyticBanded,
+    /// A finite-difference Jacobian and a dense LU: the O(n³) reference.
+    DenseFiniteDifference,
+}
 
 /// Options of a buckling run.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -38,6 +49,9 @@ pub struct RunOptions {
     pub max_jacobian_age: usize,
     /// Give up after this many linear e-folding times 1/λ.
     pub max_time_growth_units: f64,
+    /// The stage linear algebra; the banded analytic one unless a test asks for the reference.
+    #[serde(default)]
+    pub stage_method: StageMethod,
 }
 
 impl Default for RunOptions {
@@ -51,6 +65,7 @@ impl Default for RunOptions {
             max_steps: 20_000,
             max_jacobian_age: 40,
             max_time_growth_units: 1.0e4,
+            stage_method: StageMethod::AnalyticBanded,
         }
     }
 }
@@ -148,8 +163,45 @@ fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
 /// Runs the Kirchhoff method of lines at Γ from the linear mode (see the module doc).
 pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, TheoryError> {
     validate(gamma, options)?;
-    let n = options.n;
-    let d = Discretisation::new(n, gamma);
+    let d = Discretisation::new(options.n, gamma);
+    match options.stage_method {
+        StageMethod::AnalyticBanded => {
+            let solver = BandedKirchhoff::new(&d);
+            integrate(d, options, solver)
+        }
+        StageMethod::DenseFiniteDifference => {
+            let solver = DenseFiniteDifference::new(options.n);
+            integrate(d, options, solver)
+        }
+    }
+}
+
+/// States and derivatives at the accepted steps, flat (row k = step k), for dense output.
+struct Trajectory {
+    n: usize,
+    ts: Vec<f64>,
+    ys: Vec<f64>,
+    fs: Vec<f64>,
+}
+
+impl Trajectory {
+    fn push(&mut self, t: f64, y: &[f64], f: &[f64]) {
+        self.ts.push(t);
+        self.ys.extend_from_slice(y);
+        self.fs.extend_from_slice(f);
+    }
+    fn knot(&self, k: usize) -> Knot<'_> {
+        let r = k * self.n..(k + 1) * self.n;
+        (self.ts[k], &self.ys[r.clone()], &self.fs[r])
+    }
+}
+
+fn integrate<L: StageSolver>(
+    d: Discretisation,
+    options: &RunOptions,
+    solver: L,
+) -> Result<BucklingRun, TheoryError> {
+    let (n, gamma) = (d.n, d.gamma);
     let mode = linear_mode(&d)?;
     let lambda = mode.growth_rate;
     let mut y: Vec<f64> = mode
@@ -161,15 +213,18 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         d: d.clone(),
         ws: Workspace::new(n),
     };
-    let mut ros = Ros2::new(n, options.rtol);
+    let mut ros = Ros2::with_solver(n, options.rtol, solver);
     ros.max_jacobian_age = options.max_jacobian_age.max(1);
     let mut f = vec![0.0; n];
     sys.rhs(&y, &mut f);
     ros.rhs_evaluations += 1;
-    // Trajectory of accepted steps: (t, y, f) for dense output.
-    let mut ts = vec![0.0];
-    let mut ys = vec![y.clone()];
-    let mut fs = vec![f.clone()];
+    let mut traj = Trajectory {
+        n,
+        ts: Vec::new(),
+        ys: Vec::new(),
+        fs: Vec::new(),
+    };
+    traj.push(0.0, &y, &f);
     let head0 = d.head_angle(&y);
     let mut trajectory = vec![(0.0, head0)];
     let rate_scale = lambda.abs().max(1.0);
@@ -179,10 +234,10 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
     let mut t = 0.0;
     let mut status = RunStatus::Stagnated;
     while accepted + rejected < options.max_steps && t < t_max {
-        let out = ros.step(&mut sys, &y, &f, h)?;
-        if out.error > 1.0 || !out.y_new.iter().all(|x| x.is_finite()) {
+        let error = ros.step(&mut sys, &y, &f, h)?;
+        if error > 1.0 || !ros.y_new().iter().all(|x| x.is_finite()) {
             rejected += 1;
-            h *= step_factor(out.error).min(0.5);
+            h *= step_factor(error).min(0.5);
             ros.invalidate_jacobian();
             if h < 1e-14 * (t + h).max(1e-300) {
                 return Err(TheoryError::Integration {
@@ -194,13 +249,11 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         }
         accepted += 1;
         t += h;
-        y = out.y_new;
+        ros.take_y_new(&mut y);
         sys.rhs(&y, &mut f);
         ros.rhs_evaluations += 1;
         let head = d.head_angle(&y);
-        ts.push(t);
-        ys.push(y.clone());
-        fs.push(f.clone());
+        traj.push(t, &y, &f);
         trajectory.push((t, head));
         if head >= options.final_head_angle {
             status = RunStatus::Buckled;
@@ -211,7 +264,7 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
             break;
         }
         // Keep h (and the factorisation) unless the controller asks for a clear change.
-        let factor = step_factor(out.error);
+        let factor = step_factor(error);
         if !(0.9..=1.5).contains(&factor) {
             h *= factor;
         }
@@ -235,18 +288,13 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         return Ok(run);
     }
     // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
-    let k = ts.len() - 1;
+    let k = traj.ts.len() - 1;
     let mut buf = vec![0.0; n];
     let head_at = |tq: f64, buf: &mut [f64]| {
-        hermite(
-            (ts[k - 1], &ys[k - 1], &fs[k - 1]),
-            (ts[k], &ys[k], &fs[k]),
-            tq,
-            buf,
-        );
+        hermite(traj.knot(k - 1), traj.knot(k), tq, buf);
         d.head_angle(buf)
     };
-    let (mut lo, mut hi) = (ts[k - 1], ts[k]);
+    let (mut lo, mut hi) = (traj.ts[k - 1], traj.ts[k]);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
         if head_at(mid, &mut buf) >= options.final_head_angle {
@@ -260,16 +308,11 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
     let mut seg = 0usize;
     for j in 0..m {
         let tq = t_end * j as f64 / (m - 1) as f64;
-        while seg + 1 < ts.len() - 1 && ts[seg + 1] < tq {
+        while seg + 1 < k && traj.ts[seg + 1] < tq {
             seg += 1;
         }
         let mut phi = vec![0.0; n];
-        hermite(
-            (ts[seg], &ys[seg], &fs[seg]),
-            (ts[seg + 1], &ys[seg + 1], &fs[seg + 1]),
-            tq,
-            &mut phi,
-        );
+        hermite(traj.knot(seg), traj.knot(seg + 1), tq, &mut phi);
         run.head_angles.push(d.head_angle(&phi));
         run.times.push(tq);
         run.profiles.push(phi);

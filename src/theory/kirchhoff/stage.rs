@@ -1,0 +1,295 @@
+//! The O(n) solve of a Rosenbrock stage (I − εJ) k = g, ε = γh, for the Kirchhoff Jacobian
+//! J of `jacobian.rs`.
+//!
+//! # Why the stage is banded
+//! J is dense, but it is defined through relations that are all local (`jacobian.rs`):
+//! J k = P ρ + N δq with P δq = N ρ + x∘k and ρ = (∂r/∂φ)k − q∘k, where P, N are tridiagonal
+//! (the Green's operator K, rotated into the local frame) and the only non-local part of ρ is
+//! the pair of tail sums A_i = Σ_{j>i} c_j k_j, B_i = Σ_{j>i} s_j k_j, which obey the
+//! two-term recurrences A_i = A_{i+1} + c_{i+1}k_{i+1}, A_{n−1} = 0. Substituting δx = J k =
+//! (k − g)/ε — i.e. multiplying the stage through by the tridiagonal operator P + N P⁻¹ N ↦
+//! its factors P, N — turns (I − εJ)k = g into a system for u_i = (k, ρ, δq, A, B)_i in which
+//! equation block i touches only nodes i−1, i, i+1:
+//!
+//! ```text
+//! E1  k_i − ε(Pρ)_i − ε(Nδq)_i                                   = g_i
+//! E2  (Pδq)_i − (Nρ)_i − x_i k_i                                   = 0
+//! E3  ρ_i − (D²k)_i + Γ[h(c_iA_i + s_iB_i) + (h/8)(3k_i + cos(φ_i−φ_{i+1})k_{i+1}) − τ_i k_i]
+//!         + q_i k_i                                                = 0
+//! E4  A_i − A_{i+1} − c_{i+1} k_{i+1}                              = 0   (A_{n−1} = 0)
+//! E5  B_i − B_{i+1} − s_{i+1} k_{i+1}                              = 0   (B_{n−1} = 0)
+//! ```
+//! — block tridiagonal with 5×5 blocks, A_i u_{i−1} + D_i u_i + C_i u_{i+1} = (g_i, 0, 0, 0, 0).
+//! Only the k, ρ, δq columns of A_i are non-zero. It is solved by block elimination from the
+//! tail to the head (the direction of the tail sums): D'_{n−1} = D_{n−1},
+//! D'_i = D_i − C_i X_{i+1}, X_i = D'_i⁻¹ A_i (5×3), then y_i = D'_i⁻¹(r_i − C_i y_{i+1}) and
+//! u_0 = y_0, u_i = y_i − X_i u_{i−1} — the block Thomas algorithm (Golub & Van Loan,
+//! *Matrix Computations*, 4th ed., §4.5.1), each D'_i factorised by LU with partial pivoting
+//! (nalgebra's fixed-size LU). Factorisation ~150 and each solve ~65 multiply-adds per node:
+//! O(n), against O(n³) and O(n²) for the dense LU of I − εJ it replaces.
+//!
+//! Pivoting is only within blocks; the tests check the result against the dense LU of
+//! I − εJ over twelve decades of ε (the stiff regime ε·16/h⁴ ≫ 1 and the non-stiff one),
+//! and every factorisation is checked for finite, non-singular pivots.
+
+// Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix5, Matrix5x3, U5, Vector3, Vector5};
+
+use super::grid::Discretisation;
+use super::jacobian::FrozenJacobian;
+use crate::theory::TheoryError;
+
+/// The banded stage solver: the frozen Jacobian and the block factors of I − εJ.
+#[derive(Clone, Debug)]
+pub struct BandedStage {
+    pub jacobian: FrozenJacobian,
+    lu: Vec<nalgebra::LU<f64, U5, U5>>,
+    /// X_i = D'_i⁻¹ A_i (columns k, ρ, δq of node i − 1).
+    x_blocks: Vec<Matrix5x3<f64>>,
+    c_blocks: Vec<Matrix5<f64>>,
+    /// Equilibration factor of equation E1 (the only one with a right-hand side).
+    g_scale: Vec<f64>,
+    y: Vec<Vector5<f64>>,
+    eps: Option<f64>,
+}
+
+impl BandedStage {
+    pub fn new(d: &Discretisation) -> Self {
+        let n = d.n;
+        BandedStage {
+            jacobian: FrozenJacobian::new(d),
+            lu: Vec::with_capacity(n),
+            x_blocks: vec![Matrix5x3::zeros(); n],
+            c_blocks: vec![Matrix5::zeros(); n],
+            g_scale: vec![1.0; n],
+            y: vec![Vector5::zeros(); n],
+            eps: None,
+        }
+    }
+
+    /// Freezes J at φ; the next solve needs a new [`Self::factorise`].
+    pub fn freeze(&mut self, phi: &[f64]) {
+        self.jacobian.freeze(phi);
+        self.eps = None;
+    }
+
+    /// Diagonal block D_i of node i.
+    fn diagonal_block(&self, i: usize, eps: f64) -> Matrix5<f64> {
+        let j = &self.jacobian;
+        let n = j.n();
+        let h = j.d.h();
+        let g = j.d.gamma;
+        let inv_h2 = 1.0 / (h * h);
+        let mut b = Matrix5::zeros();
+        let p = j.p_diag(i);
+        b[(0, 0)] = 1.0;
+        b[(0, 1)] = -eps * p;
+        b[(1, 0)] = -j.x[i];
+        b[(1, 2)] = p;
+        // −D² with mirror ghosts: 2/h² inside, 1/h² at either end (0 for a single segment).
+        let neighbours = usize::from(i > 0) + usize::from(i + 1 < n);
+        let local = if i + 1 < n { 0.375 * h } else { 0.5 * h };
+        b[(2, 0)] = neighbours as f64 * inv_h2 + g * (local - j.tau[i]) + j.q[i];
+        b[(2, 1)] = 1.0;
+        b[(2, 3)] = g * h * j.c[i];
+        b[(2, 4)] = g * h * j.s[i];
+        b[(3, 3)] = 1.0;
+        b[(4, 4)] = 1.0;
+        b
+    }
+
+    /// Coupling C_i of node i to node i + 1 (i < n − 1).
+    fn upper_block(&self, i: usize, eps: f64) -> Matrix5<f64> {
+        let j = &self.jacobian;
+        let h = j.d.h();
+        let g = j.d.gamma;
+        let (p, nn) = (j.p_next(i), j.n_next(i));
+        let mut b = Matrix5::zeros();
+        b[(0, 1)] = -eps * p;
+        b[(0, 2)] = -eps * nn;
+        b[(1, 1)] = -nn;
+        b[(1, 2)] = p;
+        b[(2, 0)] = -1.0 / (h * h) + g * 0.125 * h * j.cos_next[i];
+        b[(3, 0)] = -j.c[i + 1];
+        b[(3, 3)] = -1.0;
+        b[(4, 0)] = -j.s[i + 1];
+        b[(4, 4)] = -1.0;
+        b
+    }
+
+    /// Coupling A_i of node i to the k, ρ, δq of node i − 1 (i > 0).
+    fn lower_block(&self, i: usize, eps: f64) -> Matrix5x3<f64> {
+        let j = &self.jacobian;
+        let h = j.d.h();
+        // P_{i,i−1} = P_{i−1,i}, N_{i,i−1} = −N_{i−1,i}.
+        let (p, nn) = (j.p_next(i - 1), -j.n_next(i - 1));
+        let mut b = Matrix5x3::zeros();
+        b[(0, 1)] = -eps * p;
+        b[(0, 2)] = -eps * nn;
+        b[(1, 1)] = -nn;
+        b[(1, 2)] = p;
+        b[(2, 0)] = -1.0 / (h * h);
+        b
+    }
+
+    /// Factorises I − εJ (block elimination from the tail, see the module doc).
+    pub fn factorise(&mut self, eps: f64) -> Result<(), TheoryError> {
+        let n = self.jacobian.n();
+        if !(eps.is_finite() && eps > 0.0) {
+            return Err(TheoryError::LinearAlgebra(format!(
+                "stage factorisation needs ε = γh > 0, got {eps}"
+            )));
+        }
+        self.lu.clear();
+        let mut lu_rev = Vec::with_capacity(n);
+        for i in (0..n).rev() {
+            let mut d = self.diagonal_block(i, eps);
+            let mut c = if i + 1 < n {
+                self.upper_block(i, eps)
+            } else {
+                Matrix5::zeros()
+            };
+            let mut a = if i > 0 {
+                self.lower_block(i, eps)
+            } else {
+                Matrix5x3::zeros()
+            };
+            // Row equilibration: the five equations have entries of very different sizes
+            // (1 and ε/h² in E1, 1/h² in E3), and pivoting across unscaled rows would mix them.
+            for row in 0..5 {
+                let big = d.row(row).amax().max(c.row(row).amax()).max(a.row(row).amax());
+                let scale = 1.0 / big;
+                d.row_mut(row).scale_mut(scale);
+                c.row_mut(row).scale_mut(scale);
+                a.row_mut(row).scale_mut(scale);
+                if row == 0 {
+                    self.g_scale[i] = scale;
+                }
+            }
+            if i + 1 < n {
+                let cx = c * self.x_blocks[i + 1];
+                for col in 0..3 {
+                    for row in 0..5 {
+                        d[(row, col)] -= cx[(row, col)];
+                    }
+                }
+                self.c_blocks[i] = c;
+            }
+            let lu = d.lu();
+            let u = lu.u();
+            let smallest = (0..5).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
+            if !(smallest.is_finite() && smallest > 0.0) {
+                return Err(TheoryError::LinearAlgebra(format!(
+                    "stage block {i} of {n} singular (ε = {eps:e}, pivot {smallest:e})"
+                )));
+            }
+            if i > 0 {
+                self.x_blocks[i] = lu.solve(&a).ok_or_else(|| {
+                    TheoryError::LinearAlgebra(format!("stage block {i} singular"))
+                })?;
+            }
+            lu_rev.push(lu);
+        }
+        lu_rev.reverse();
+        self.lu = lu_rev;
+        self.eps = Some(eps);
+        Ok(())
+    }
+
+    /// k = (I − εJ)⁻¹ g with the current factorisation.
+    pub fn solve(&mut self, g: &[f64], k: &mut [f64]) -> Result<(), TheoryError> {
+        let n = self.jacobian.n();
+        if self.eps.is_none() || self.lu.len() != n {
+            return Err(TheoryError::LinearAlgebra(
+                "stage solve before factorisation".into(),
+            ));
+        }
+        for i in (0..n).rev() {
+            let mut r = Vector5::new(g[i] * self.g_scale[i], 0.0, 0.0, 0.0, 0.0);
+            if i + 1 < n {
+                r -= self.c_blocks[i] * self.y[i + 1];
+            }
+            self.lu[i].solve_mut(&mut r);
+            self.y[i] = r;
+        }
+        let mut prev: Vector3<f64> = self.y[0].fixed_rows::<3>(0).into_owned();
+        k[0] = prev[0];
+        for i in 1..n {
+            let u = self.y[i] - self.x_blocks[i] * prev;
+            k[i] = u[0];
+            prev = u.fixed_rows::<3>(0).into_owned();
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn bent(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                let s = (i as f64 + 0.5) / n as f64;
+                1.5 * (1.0 - s).powi(4) + 0.1 * (7.0 * s).cos()
+            })
+            .collect()
+    }
+
+    /// The banded stage solve agrees with the dense LU solve of I − εJ (J assembled from the
+    /// same analytic Jacobian) for ε from 1e-14 to 1e-2, n = 2 … 256, small to large Γ.
+    /// Tolerances: normwise backward error ‖Wk − g‖∞ / (‖W‖∞‖k‖∞ + ‖g‖∞) ≤ 1e-13 for n ≤ 64
+    /// and ≤ 1e-12 at n = 256 (measured: ≤ 2.5e-14 and 3e-13, growing like n² through the
+    /// tail sums and 1/h² stencils — ten decades below the integrator's tolerance; the dense LU
+    /// reaches ~1e-15); forward agreement
+    /// ‖k − k_dense‖∞ ≤ 1e-9 ‖k_dense‖∞ up to ε·16/h⁴ = 1e7, and ≤ 1e-7 beyond (there the
+    /// condition number of W = I − εJ itself reaches ~1e8, which bounds either solve).
+    #[test]
+    fn banded_stage_matches_dense_solve() {
+        for &(n, gamma) in &[(2usize, 50.0), (7, 120.0), (64, 35.0), (64, 22_000.0), (256, 1e3)]
+        {
+            let d = Discretisation::new(n, gamma);
+            let phi = bent(n);
+            let mut stage = BandedStage::new(&d);
+            stage.freeze(&phi);
+            let j = stage.jacobian.dense();
+            let g: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin() + 0.2).collect();
+            let gv = DVector::from_vec(g.clone());
+            for &eps in &[1e-14, 1e-11, 1e-9, 1e-7, 1e-5, 1e-2] {
+                stage.factorise(eps).unwrap();
+                let mut k = vec![0.0; n];
+                stage.solve(&g, &mut k).unwrap();
+                let w = DMatrix::identity(n, n) - &j * eps;
+                let dense = w.clone().lu().solve(&gv).unwrap();
+                let w_norm = w.row_iter().map(|r| r.abs().sum()).fold(0.0, f64::max);
+                let backward = |x: &DVector<f64>| {
+                    (&w * x - &gv).amax() / (w_norm * x.amax() + gv.amax())
+                };
+                let kv = DVector::from_vec(k.clone());
+                let (b_banded, b_dense) = (backward(&kv), backward(&dense));
+                let forward = (&kv - &dense).amax() / dense.amax();
+                let stiffness = eps * 16.0 * (n as f64).powi(4);
+                let tol = if stiffness <= 1e7 { 1e-9 } else { 1e-7 };
+                let backward_tol = if n <= 64 { 1e-13 } else { 1e-12 };
+                assert!(
+                    b_banded <= backward_tol && b_dense <= 1e-13 && forward <= tol,
+                    "n={n} Γ={gamma} ε={eps:e}: backward {b_banded:e} (dense {b_dense:e}), \
+                     forward {forward:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn solve_before_factorise_is_an_error() {
+        let d = Discretisation::new(8, 100.0);
+        let mut stage = BandedStage::new(&d);
+        stage.freeze(&bent(8));
+        let mut k = vec![0.0; 8];
+        assert!(stage.solve(&[1.0; 8], &mut k).is_err());
+        assert!(stage.factorise(-1.0).is_err());
+    }
+}
