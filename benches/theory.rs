@@ -1,14 +1,17 @@
-//! Benchmarks of the theory module: the full 30-Γ profile library at n = 64, one right-hand side
-//! of the Kirchhoff method of lines (O(n) by the rotated-frame tridiagonal solve) and one ROS2
-//! time step (fresh finite-difference Jacobian + LU, and with a reused factorisation) for
-//! n = 64 … 1024.
+//! Benchmarks of the theory module: the workflow's 30-Γ profile library at n = 64 (Γ − Γc
+//! geometric, as the `kirchhoff_sweep` step builds it), one right-hand side of the Kirchhoff
+//! method of lines, one ROS2 time step with the analytic Jacobian and the O(n) banded stage
+//! solve (fresh Jacobian and factorisation, and reusing them) for n = 64 … 1024, the dense
+//! finite-difference reference step for comparison, and the O(n) linear-mode search.
 //!
-//! Run: `cd /work/dev/theory && CARGO_TARGET_DIR=/work/main/target cargo bench --bench theory`
+//! Run: `cargo bench --bench theory`
 
-use buckle::theory::kirchhoff::RunOptions;
+use buckle::theory::critical_gamma;
 use buckle::theory::kirchhoff::grid::{Discretisation, Workspace};
-use buckle::theory::kirchhoff::ros2::{OdeSystem, Ros2};
-use buckle::theory::sweep::{default_gammas, profile_library};
+use buckle::theory::kirchhoff::ros2::{BandedKirchhoff, OdeSystem, Ros2, StageSolver};
+use buckle::theory::kirchhoff::stability::{linear_mode, linear_mode_dense};
+use buckle::theory::kirchhoff::RunOptions;
+use buckle::theory::sweep::{library_gammas, profile_library};
 use divan::Bencher;
 
 fn main() {
@@ -26,9 +29,11 @@ fn buckled_shape(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The library exactly as workflow.yaml's `kirchhoff_sweep` asks for it (count 30,
+/// first_over_critical 1.05, length_ratio_max 9, default run options).
 #[divan::bench(sample_count = 10)]
 fn sweep_30_gamma_n64(bencher: Bencher) {
-    let gammas = default_gammas().expect("Γc");
+    let gammas = library_gammas(critical_gamma().expect("Γc"), 1.05, 9.0, 30);
     let options = RunOptions::default();
     bencher.bench(|| profile_library(divan::black_box(&gammas), &options).expect("sweep"));
 }
@@ -55,13 +60,53 @@ impl OdeSystem for Sys {
     }
 }
 
-/// A step with a fresh Jacobian (n right-hand sides, O(n²)) and LU (O(n³)).
-#[divan::bench(args = SIZES, sample_count = 5, sample_size = 1)]
-fn time_step_fresh_jacobian(bencher: Bencher, n: usize) {
+fn setup(n: usize) -> (Sys, Vec<f64>, Vec<f64>) {
     let mut sys = Sys(Discretisation::new(n, 1000.0), Workspace::new(n));
     let y = buckled_shape(n);
     let mut f = vec![0.0; n];
     sys.rhs(&y, &mut f);
+    (sys, y, f)
+}
+
+/// One ROS2 step with a fresh analytic Jacobian and banded factorisation: O(n).
+#[divan::bench(args = SIZES)]
+fn time_step_fresh_jacobian(bencher: Bencher, n: usize) {
+    let (mut sys, y, f) = setup(n);
+    let mut ros = Ros2::with_solver(n, 1e-3, BandedKirchhoff::new(&sys.0));
+    bencher.bench_local(|| {
+        ros.invalidate_jacobian();
+        ros.step(&mut sys, &y, &f, 1e-6).expect("step")
+    });
+}
+
+/// One ROS2 step reusing Jacobian and factorisation (2 right-hand sides + 2 banded solves).
+#[divan::bench(args = SIZES)]
+fn time_step_reused_factorisation(bencher: Bencher, n: usize) {
+    let (mut sys, y, f) = setup(n);
+    let mut ros = Ros2::with_solver(n, 1e-3, BandedKirchhoff::new(&sys.0));
+    ros.max_jacobian_age = usize::MAX;
+    ros.step(&mut sys, &y, &f, 1e-6).expect("step");
+    bencher.bench_local(|| ros.step(&mut sys, &y, &f, 1e-6).expect("step"));
+}
+
+/// The stage solve alone (banded, factorisation reused).
+#[divan::bench(args = SIZES)]
+fn banded_stage_solve(bencher: Bencher, n: usize) {
+    let (mut sys, y, f) = setup(n);
+    let mut solver = BandedKirchhoff::new(&sys.0);
+    solver.freeze(&mut sys, &y, &f);
+    solver.factorise(1e-6).expect("factorise");
+    let mut k = vec![0.0; n];
+    bencher.bench_local(|| {
+        solver.solve(divan::black_box(&f), &mut k).expect("solve");
+        divan::black_box(k[0])
+    });
+}
+
+/// The dense reference step: finite-difference Jacobian (n right-hand sides) and LU, O(n³).
+#[divan::bench(args = [64, 128, 256], sample_count = 5, sample_size = 1)]
+fn time_step_dense_reference(bencher: Bencher, n: usize) {
+    let (mut sys, y, f) = setup(n);
     let mut ros = Ros2::new(n, 1e-3);
     bencher.bench_local(|| {
         ros.invalidate_jacobian();
@@ -69,15 +114,15 @@ fn time_step_fresh_jacobian(bencher: Bencher, n: usize) {
     });
 }
 
-/// A step reusing Jacobian and factorisation (2 right-hand sides + 2 triangular solves).
-#[divan::bench(args = SIZES)]
-fn time_step_reused_factorisation(bencher: Bencher, n: usize) {
-    let mut sys = Sys(Discretisation::new(n, 1000.0), Workspace::new(n));
-    let y = buckled_shape(n);
-    let mut f = vec![0.0; n];
-    sys.rhs(&y, &mut f);
-    let mut ros = Ros2::new(n, 1e-3);
-    ros.max_jacobian_age = usize::MAX;
-    ros.step(&mut sys, &y, &f, 1e-6).expect("step");
-    bencher.bench_local(|| ros.step(&mut sys, &y, &f, 1e-6).expect("step"));
+/// The linear mode at Γ = 1000: O(n) banded search against the dense Schur reference.
+#[divan::bench(args = [64, 256])]
+fn linear_mode_banded(bencher: Bencher, n: usize) {
+    let d = Discretisation::new(n, 1000.0);
+    bencher.bench(|| linear_mode(divan::black_box(&d)).expect("mode"));
+}
+
+#[divan::bench(args = [64], sample_count = 10)]
+fn linear_mode_dense_schur(bencher: Bencher, n: usize) {
+    let d = Discretisation::new(n, 1000.0);
+    bencher.bench(|| linear_mode_dense(divan::black_box(&d)).expect("mode"));
 }

@@ -59,6 +59,27 @@ pub fn default_gammas() -> Result<Vec<f64>, TheoryError> {
     Ok(geometric_gammas(1.05 * gc, 729.0 * gc, 30))
 }
 
+/// The workflow's library (`kirchhoff_sweep`): `count` values with Γ − Γc geometric from
+/// (`first_over_critical` − 1)Γc to (`length_ratio_max`³ − 1)Γc — dense near Γc, where shapes
+/// and times change fastest (λ ∝ Γ − Γc); a library geometric in Γ biased fits of events at
+/// 1.1Γc by 4 % in Γ and 30 % in t₀ (profile_fit::model::fit_gammas, and its test
+/// just_above_critical_length).
+pub fn library_gammas(
+    critical_gamma: f64,
+    first_over_critical: f64,
+    length_ratio_max: f64,
+    count: usize,
+) -> Vec<f64> {
+    geometric_gammas(
+        (first_over_critical - 1.0) * critical_gamma,
+        (length_ratio_max.powi(3) - 1.0) * critical_gamma,
+        count,
+    )
+    .into_iter()
+    .map(|x| critical_gamma + x)
+    .collect()
+}
+
 /// `count` values geometric from `lo` to `hi` inclusive.
 pub fn geometric_gammas(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     match count {
@@ -227,3 +248,4 @@ mod tests {
         );
     }
 }
+

@@ -25,8 +25,9 @@
 //! D'_i = D_i − C_i X_{i+1}, X_i = D'_i⁻¹ A_i (5×3), then y_i = D'_i⁻¹(r_i − C_i y_{i+1}) and
 //! u_0 = y_0, u_i = y_i − X_i u_{i−1} — the block Thomas algorithm (Golub & Van Loan,
 //! *Matrix Computations*, 4th ed., §4.5.1), each D'_i factorised by LU with partial pivoting
-//! (nalgebra's fixed-size LU). Factorisation ~150 and each solve ~65 multiply-adds per node:
-//! O(n), against O(n³) and O(n²) for the dense LU of I − εJ it replaces.
+//! (nalgebra's fixed-size LU, after row equilibration), and D'_i⁻¹C_i, D'_i⁻¹e₀ kept so that a
+//! solve is two small matrix–vector products per node (~40 multiply-adds). Factorisation and
+//! solve are O(n), against O(n³) and O(n²) for the dense LU of I − εJ they replace.
 //!
 //! Pivoting is only within blocks; the tests check the result against the dense LU of
 //! I − εJ over twelve decades of ε (the stiff regime ε·16/h⁴ ≫ 1 and the non-stiff one),
@@ -35,7 +36,7 @@
 // Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix5, Matrix5x3, U5, Vector3, Vector5};
+use nalgebra::{Matrix5, Matrix5x3, Vector5};
 
 use super::grid::Discretisation;
 use super::jacobian::FrozenJacobian;
@@ -45,13 +46,15 @@ use crate::theory::TheoryError;
 #[derive(Clone, Debug)]
 pub struct BandedStage {
     pub jacobian: FrozenJacobian,
-    lu: Vec<nalgebra::LU<f64, U5, U5>>,
-    /// X_i = D'_i⁻¹ A_i (columns k, ρ, δq of node i − 1).
+    /// X_i = D'_i⁻¹ A_i (5×3, columns k, ρ, δq of node i − 1); kept between factorisations only
+    /// as scratch.
     x_blocks: Vec<Matrix5x3<f64>>,
-    c_blocks: Vec<Matrix5<f64>>,
-    /// Equilibration factor of equation E1 (the only one with a right-hand side).
-    g_scale: Vec<f64>,
-    y: Vec<Vector5<f64>>,
+    /// Solve-time factors, row-major: D'_i⁻¹ C_i (5×5), the first three rows of X_i (3×3), and
+    /// D'_i⁻¹ e₀ times E1's equilibration factor (5).
+    dinv_c: Vec<[f64; 25]>,
+    x_top: Vec<[f64; 9]>,
+    dinv_e: Vec<[f64; 5]>,
+    y: Vec<[f64; 5]>,
     eps: Option<f64>,
 }
 
@@ -60,11 +63,11 @@ impl BandedStage {
         let n = d.n;
         BandedStage {
             jacobian: FrozenJacobian::new(d),
-            lu: Vec::with_capacity(n),
             x_blocks: vec![Matrix5x3::zeros(); n],
-            c_blocks: vec![Matrix5::zeros(); n],
-            g_scale: vec![1.0; n],
-            y: vec![Vector5::zeros(); n],
+            dinv_c: vec![[0.0; 25]; n],
+            x_top: vec![[0.0; 9]; n],
+            dinv_e: vec![[0.0; 5]; n],
+            y: vec![[0.0; 5]; n],
             eps: None,
         }
     }
@@ -137,13 +140,14 @@ impl BandedStage {
     /// Factorises I − εJ (block elimination from the tail, see the module doc).
     pub fn factorise(&mut self, eps: f64) -> Result<(), TheoryError> {
         let n = self.jacobian.n();
+        self.eps = None;
         if !(eps.is_finite() && eps > 0.0) {
             return Err(TheoryError::LinearAlgebra(format!(
                 "stage factorisation needs ε = γh > 0, got {eps}"
             )));
         }
-        self.lu.clear();
-        let mut lu_rev = Vec::with_capacity(n);
+        let singular =
+            |i: usize| TheoryError::LinearAlgebra(format!("stage block {i} of {n} singular (ε = {eps:e})"));
         for i in (0..n).rev() {
             let mut d = self.diagonal_block(i, eps);
             let mut c = if i + 1 < n {
@@ -158,6 +162,7 @@ impl BandedStage {
             };
             // Row equilibration: the five equations have entries of very different sizes
             // (1 and ε/h² in E1, 1/h² in E3), and pivoting across unscaled rows would mix them.
+            let mut g_scale = 1.0;
             for row in 0..5 {
                 let big = d.row(row).amax().max(c.row(row).amax()).max(a.row(row).amax());
                 let scale = 1.0 / big;
@@ -165,7 +170,7 @@ impl BandedStage {
                 c.row_mut(row).scale_mut(scale);
                 a.row_mut(row).scale_mut(scale);
                 if row == 0 {
-                    self.g_scale[i] = scale;
+                    g_scale = scale;
                 }
             }
             if i + 1 < n {
@@ -175,51 +180,68 @@ impl BandedStage {
                         d[(row, col)] -= cx[(row, col)];
                     }
                 }
-                self.c_blocks[i] = c;
             }
             let lu = d.lu();
             let u = lu.u();
             let smallest = (0..5).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
             if !(smallest.is_finite() && smallest > 0.0) {
-                return Err(TheoryError::LinearAlgebra(format!(
-                    "stage block {i} of {n} singular (ε = {eps:e}, pivot {smallest:e})"
-                )));
+                return Err(singular(i));
+            }
+            let dc = lu.solve(&c).ok_or_else(|| singular(i))?;
+            let de = lu.solve(&Vector5::new(g_scale, 0.0, 0.0, 0.0, 0.0)).ok_or_else(|| singular(i))?;
+            for row in 0..5 {
+                for col in 0..5 {
+                    self.dinv_c[i][5 * row + col] = dc[(row, col)];
+                }
+                self.dinv_e[i][row] = de[row];
             }
             if i > 0 {
-                self.x_blocks[i] = lu.solve(&a).ok_or_else(|| {
-                    TheoryError::LinearAlgebra(format!("stage block {i} singular"))
-                })?;
+                let x = lu.solve(&a).ok_or_else(|| singular(i))?;
+                for row in 0..3 {
+                    for col in 0..3 {
+                        self.x_top[i][3 * row + col] = x[(row, col)];
+                    }
+                }
+                self.x_blocks[i] = x;
             }
-            lu_rev.push(lu);
         }
-        lu_rev.reverse();
-        self.lu = lu_rev;
         self.eps = Some(eps);
         Ok(())
     }
 
-    /// k = (I − εJ)⁻¹ g with the current factorisation.
+    /// k = (I − εJ)⁻¹ g with the current factorisation: y_i = g_i D'_i⁻¹e₀ − D'_i⁻¹C_i y_{i+1}
+    /// from the tail, then (k, ρ, δq)_i = y_i − X_i (k, ρ, δq)_{i−1} from the head.
     pub fn solve(&mut self, g: &[f64], k: &mut [f64]) -> Result<(), TheoryError> {
         let n = self.jacobian.n();
-        if self.eps.is_none() || self.lu.len() != n {
+        if self.eps.is_none() || g.len() != n || k.len() != n {
             return Err(TheoryError::LinearAlgebra(
-                "stage solve before factorisation".into(),
+                "stage solve before factorisation (or wrong length)".into(),
             ));
         }
+        let mut next = [0.0; 5];
         for i in (0..n).rev() {
-            let mut r = Vector5::new(g[i] * self.g_scale[i], 0.0, 0.0, 0.0, 0.0);
-            if i + 1 < n {
-                r -= self.c_blocks[i] * self.y[i + 1];
+            let (dc, de) = (&self.dinv_c[i], &self.dinv_e[i]);
+            let mut y = [0.0; 5];
+            for row in 0..5 {
+                let mut v = de[row] * g[i];
+                for col in 0..5 {
+                    v -= dc[5 * row + col] * next[col];
+                }
+                y[row] = v;
             }
-            self.lu[i].solve_mut(&mut r);
-            self.y[i] = r;
+            self.y[i] = y;
+            next = y;
         }
-        let mut prev: Vector3<f64> = self.y[0].fixed_rows::<3>(0).into_owned();
+        let mut prev = [self.y[0][0], self.y[0][1], self.y[0][2]];
         k[0] = prev[0];
         for i in 1..n {
-            let u = self.y[i] - self.x_blocks[i] * prev;
+            let (x, y) = (&self.x_top[i], &self.y[i]);
+            let mut u = [0.0; 3];
+            for row in 0..3 {
+                u[row] = y[row] - x[3 * row] * prev[0] - x[3 * row + 1] * prev[1] - x[3 * row + 2] * prev[2];
+            }
             k[i] = u[0];
-            prev = u.fixed_rows::<3>(0).into_owned();
+            prev = u;
         }
         Ok(())
     }
