@@ -1,7 +1,14 @@
 //! Steps `kirchhoff_sweep` (the profile library: 30 Γ from just above Γc to L/Lc ≈ 9, figure S5
 //! and the profile fits) and `kirchhoff_accuracy` (error against a converged reference versus
 //! wall time, for the report's "accuracy costs time" section).
+//!
+//! The library is stored compactly: a small JSON record ([`LibraryRecord`]: n, options, Γ,
+//! growth rates) and the snapshots as the Parquet table `profiles` — one row per (entry,
+//! snapshot) with `entry`, `snapshot`, `time_t0`, `head_angle_rad` and φ at the n midpoints in
+//! `phi_000` … (rad). Parquet keeps every f64 bit-exact, where JSON text did not (1 ulp), at a
+//! fraction of the size. Consumers read it back with [`library`].
 
+use polars::prelude::{Column, DataFrame};
 use serde::{Deserialize, Serialize};
 
 use super::errors::theory as failed;
@@ -12,8 +19,8 @@ use crate::theory::accuracy::{
     series_accuracy_table,
 };
 use crate::theory::kirchhoff::run::RunOptions;
-use crate::theory::sweep::{ProfileLibrary, geometric_gammas, profile_library};
-use crate::workflow::{StepContext, StepKind, StepOutput};
+use crate::theory::sweep::{ProfileEntry, ProfileLibrary, library_gammas, profile_library};
+use crate::workflow::{Artifact, StepContext, StepKind, StepOutput, Table};
 
 pub struct KirchhoffSweep;
 
@@ -43,13 +50,156 @@ fn default_ratio() -> f64 {
     9.0
 }
 
+/// The JSON part of the library artifact; the snapshots are in the table [`PROFILE_TABLE`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LibraryRecord {
+    pub n: usize,
+    pub options: RunOptions,
+    pub gammas: Vec<f64>,
+    pub linear_growth_rates: Vec<f64>,
+}
+
+/// Name of the library's Parquet table.
+pub const PROFILE_TABLE: &str = "profiles";
+
+fn phi_column(i: usize) -> String {
+    format!("phi_{i:03}")
+}
+
+/// The snapshots of every entry as one table (see the module doc).
+pub fn profile_table(lib: &ProfileLibrary) -> Result<Table> {
+    let rows: usize = lib.entries.iter().map(|e| e.times.len()).sum();
+    let mut entry = Vec::with_capacity(rows);
+    let mut snapshot = Vec::with_capacity(rows);
+    let mut time = Vec::with_capacity(rows);
+    let mut head = Vec::with_capacity(rows);
+    let mut phi = vec![Vec::with_capacity(rows); lib.n];
+    for (k, e) in lib.entries.iter().enumerate() {
+        if e.profiles.len() != e.times.len() || e.head_angles.len() != e.times.len() {
+            return Err(Error::failed(format!(
+                "kirchhoff_sweep: entry {k} has {} times, {} profiles, {} head angles",
+                e.times.len(),
+                e.profiles.len(),
+                e.head_angles.len()
+            )));
+        }
+        for (j, profile) in e.profiles.iter().enumerate() {
+            if profile.len() != lib.n {
+                return Err(Error::failed(format!(
+                    "kirchhoff_sweep: entry {k} snapshot {j} has {} segments, expected {}",
+                    profile.len(),
+                    lib.n
+                )));
+            }
+            entry.push(k as u32);
+            snapshot.push(j as u32);
+            time.push(e.times[j]);
+            head.push(e.head_angles[j]);
+            for (col, &x) in phi.iter_mut().zip(profile) {
+                col.push(x);
+            }
+        }
+    }
+    let mut columns = vec![
+        Column::new("entry".into(), entry),
+        Column::new("snapshot".into(), snapshot),
+        Column::new("time_t0".into(), time),
+        Column::new("head_angle_rad".into(), head),
+    ];
+    columns.extend(
+        phi.into_iter()
+            .enumerate()
+            .map(|(i, col)| Column::new(phi_column(i).into(), col)),
+    );
+    DataFrame::new(rows, columns)
+        .map_err(|e| Error::failed(format!("kirchhoff_sweep: building the profile table: {e}")))
+}
+
+/// Rebuilds the library from the artifact of a `kirchhoff_sweep` instance `id`.
+pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
+    if a.kind != KirchhoffSweep::NAME {
+        return Err(Error::failed(format!(
+            "input {id} was produced by kind '{}', expected '{}'",
+            a.kind,
+            KirchhoffSweep::NAME
+        )));
+    }
+    let record = LibraryRecord::deserialize(&a.record)
+        .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))?;
+    let table = a.tables.get(PROFILE_TABLE).ok_or_else(|| {
+        Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'"))
+    })?;
+    let bad = |what: String| Error::failed(format!("input {id}, table {PROFILE_TABLE}: {what}"));
+    let f64s = |name: &str| -> Result<Vec<f64>> {
+        let col = table.column(name).map_err(|e| bad(format!("column {name}: {e}")))?;
+        let ca = col.f64().map_err(|e| bad(format!("column {name}: {e}")))?;
+        ca.iter()
+            .enumerate()
+            .map(|(row, v)| v.ok_or_else(|| bad(format!("row {row}, column {name}: null"))))
+            .collect()
+    };
+    let u32s = |name: &str| -> Result<Vec<u32>> {
+        let col = table.column(name).map_err(|e| bad(format!("column {name}: {e}")))?;
+        let ca = col.u32().map_err(|e| bad(format!("column {name}: {e}")))?;
+        ca.iter()
+            .enumerate()
+            .map(|(row, v)| v.ok_or_else(|| bad(format!("row {row}, column {name}: null"))))
+            .collect()
+    };
+    let entry = u32s("entry")?;
+    let time = f64s("time_t0")?;
+    let head = f64s("head_angle_rad")?;
+    let phi: Vec<Vec<f64>> = (0..record.n)
+        .map(|i| f64s(&phi_column(i)))
+        .collect::<Result<_>>()?;
+    if record.gammas.len() != record.linear_growth_rates.len() {
+        return Err(Error::failed(format!(
+            "input {id}: {} Γ but {} growth rates",
+            record.gammas.len(),
+            record.linear_growth_rates.len()
+        )));
+    }
+    let mut entries: Vec<ProfileEntry> = record
+        .gammas
+        .iter()
+        .zip(&record.linear_growth_rates)
+        .map(|(&gamma, &rate)| ProfileEntry {
+            gamma,
+            linear_growth_rate: rate,
+            times: Vec::new(),
+            profiles: Vec::new(),
+            head_angles: Vec::new(),
+        })
+        .collect();
+    for (row, &k) in entry.iter().enumerate() {
+        let e = entries
+            .get_mut(k as usize)
+            .ok_or_else(|| bad(format!("row {row}, column entry: {k} ≥ {} entries", record.gammas.len())))?;
+        e.times.push(time[row]);
+        e.head_angles.push(head[row]);
+        e.profiles.push(phi.iter().map(|col| col[row]).collect());
+    }
+    Ok(ProfileLibrary {
+        n: record.n,
+        options: record.options,
+        entries,
+    })
+}
+
+/// The profile library of the step's input `kirchhoff_sweep`.
+pub fn library(ctx: &StepContext) -> Result<ProfileLibrary> {
+    let a = ctx.input_artifact("kirchhoff_sweep")?;
+    library_from_artifact("kirchhoff_sweep", a)
+}
+
 impl StepKind for KirchhoffSweep {
     type Params = SweepParams;
-    type Output = ProfileLibrary;
+    type Output = LibraryRecord;
     const NAME: &'static str = "kirchhoff_sweep";
-    const VERSION: u32 = 2;
+    /// 3: analytic Jacobian and banded stages; the snapshots moved to a Parquet table.
+    const VERSION: u32 = 3;
 
-    fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ProfileLibrary>> {
+    fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<LibraryRecord>> {
         if p.count < 2 || p.first_over_critical <= 1.0 || p.length_ratio_max <= 1.0 {
             return Err(Error::input(
                 "kirchhoff_sweep: need count ≥ 2, first_over_critical > 1, length_ratio_max > 1",
@@ -58,18 +208,18 @@ impl StepKind for KirchhoffSweep {
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;
-        // Γ − Γc geometric: dense near Γc, where shapes and times change fastest (λ ∝ Γ − Γc);
-        // a library geometric in Γ biased fits of events at 1.1Γc by 4 % in Γ and 30 % in t₀
-        // (profile_fit::model::fit_gammas, and its test just_above_critical_length).
-        let excess = geometric_gammas(
-            (p.first_over_critical - 1.0) * gc,
-            (p.length_ratio_max.powi(3) - 1.0) * gc,
-            p.count,
-        );
-        let gammas: Vec<f64> = excess.into_iter().map(|x| gc + x).collect();
+        let gammas = library_gammas(gc, p.first_over_critical, p.length_ratio_max, p.count);
         let lib = profile_library(&gammas, &p.options).map_err(failed)?;
+        let table = profile_table(&lib)?;
         let last = lib.entries.last().map(|e| e.gamma).unwrap_or(f64::NAN);
-        Ok(StepOutput::new(lib.clone())
+        let record = LibraryRecord {
+            n: lib.n,
+            options: lib.options.clone(),
+            gammas: lib.entries.iter().map(|e| e.gamma).collect(),
+            linear_growth_rates: lib.entries.iter().map(|e| e.linear_growth_rate).collect(),
+        };
+        Ok(StepOutput::new(record)
+            .table(PROFILE_TABLE, table)
             .result("theory.profile_library.n_gamma", lib.entries.len())
             .result("theory.profile_library.gamma_max", last)
             .result("theory.profile_library.segments", lib.n))
@@ -146,5 +296,56 @@ impl StepKind for KirchhoffAccuracy {
             root_finder,
             series,
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::critical_gamma;
+    use polars::prelude::{ParquetReader, ParquetWriter, SerReader};
+
+    /// The library survives the table and a Parquet round trip bit for bit, and the stored
+    /// form is several times smaller than the JSON it replaces.
+    #[test]
+    fn library_round_trips_through_parquet() {
+        let gammas = library_gammas(critical_gamma().unwrap(), 1.05, 9.0, 4);
+        let lib = profile_library(&gammas, &RunOptions::default()).unwrap();
+        let mut table = profile_table(&lib).unwrap();
+        let mut bytes = Vec::new();
+        ParquetWriter::new(&mut bytes).finish(&mut table).unwrap();
+        let back = ParquetReader::new(std::io::Cursor::new(bytes.clone()))
+            .finish()
+            .unwrap();
+        let record = LibraryRecord {
+            n: lib.n,
+            options: lib.options.clone(),
+            gammas: lib.entries.iter().map(|e| e.gamma).collect(),
+            linear_growth_rates: lib.entries.iter().map(|e| e.linear_growth_rate).collect(),
+        };
+        let artifact = Artifact {
+            kind: KirchhoffSweep::NAME.into(),
+            record: serde_json::to_value(&record).unwrap(),
+            results: Default::default(),
+            tables: [(PROFILE_TABLE.to_string(), back)].into_iter().collect(),
+            notes: vec![],
+        };
+        let read = library_from_artifact("kirchhoff_sweep", &artifact).unwrap();
+        assert_eq!(read, lib);
+        let json = serde_json::to_vec(&lib).unwrap();
+        assert!(
+            bytes.len() * 2 < json.len(),
+            "parquet {} B vs json {} B",
+            bytes.len(),
+            json.len()
+        );
+        let wrong = Artifact {
+            kind: "other".into(),
+            ..artifact.clone()
+        };
+        assert!(library_from_artifact("x", &wrong).is_err());
+        let mut missing = artifact;
+        missing.tables.clear();
+        assert!(library_from_artifact("x", &missing).is_err());
     }
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bending::BendingModuli;
 use super::data;
-use super::kirchhoff::KirchhoffSweep;
+use super::kirchhoff;
 use crate::dataset::load::CONTOURS_FILE;
 use crate::dataset::synth::CONTOURS_TRUTH_FILE;
 use crate::dataset::synth::contours::ContourEventTruth;
@@ -107,7 +107,7 @@ impl StepKind for ProfileFits {
                 )));
         };
         ctx.data_path(&format!("{sp}/{CONTOURS_FILE}"))?;
-        let library = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+        let library = kirchhoff::library(ctx)?;
         let model = ProfileModel::new(&library).map_err(|e| Error::failed(e.to_string()))?;
         let grouped =
             group_events(rows).map_err(|e| Error::input(format!("{sp}/{CONTOURS_FILE}: {e}")))?;

@@ -10,7 +10,7 @@ use crate::figures::schematics::{
 };
 use crate::figures::style::Size;
 use crate::pipeline::buckling::BucklingLogistic;
-use crate::pipeline::kirchhoff::KirchhoffSweep;
+use crate::pipeline::kirchhoff;
 use crate::pipeline::theory::CriticalActivity;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -49,7 +49,7 @@ impl StepKind for Fig1Panel {
 /// A single filament of length 2·Lc of its species, shape from the Kirchhoff run at Γ = 8·Γc.
 fn single(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
-    let lib = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+    let lib = kirchhoff::library(ctx)?;
     let gc = ctx
         .input::<CriticalActivity>("critical_gamma")?
         .critical_gamma;

@@ -13,7 +13,7 @@ use crate::figures::charts::{
 use crate::figures::micrograph::micrograph_grid;
 use crate::figures::style::Size;
 use crate::pipeline::buckling::{BucklingLogistic, VelocityLogistic};
-use crate::pipeline::kirchhoff::KirchhoffSweep;
+use crate::pipeline::kirchhoff;
 use crate::pipeline::theory::CriticalActivity;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -50,7 +50,7 @@ impl StepKind for Fig3Panel {
 
 fn fig3a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
-    let lib = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+    let lib = kirchhoff::library(ctx)?;
     let gc = ctx
         .input::<CriticalActivity>("critical_gamma")?
         .critical_gamma;

@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::figures::micrograph::micrograph_grid;
 use crate::figures::style::Size;
 use crate::pipeline::buckling::BucklingLogistic;
-use crate::pipeline::kirchhoff::KirchhoffSweep;
+use crate::pipeline::kirchhoff;
 use crate::pipeline::theory::CriticalActivity;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -26,7 +26,7 @@ impl StepKind for FigS2Panel {
         if p.panel != "S2" {
             return Err(unknown(p, Self::NAME));
         }
-        let lib = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+        let lib = kirchhoff::library(ctx)?;
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;

@@ -5,7 +5,7 @@ use super::sim::nearest_entry;
 use crate::error::{Error, Result};
 use crate::figures::charts::{Axis, Curve, MultiLine, Series, multi_line};
 use crate::figures::style::{self, Size};
-use crate::pipeline::kirchhoff::KirchhoffSweep;
+use crate::pipeline::kirchhoff;
 use crate::pipeline::theory::CriticalActivity;
 use crate::theory::sweep::contour_xy;
 use crate::workflow::{StepContext, StepKind, StepOutput};
@@ -30,7 +30,7 @@ impl StepKind for FigS5Panel {
             "S5d" => 216.0,
             _ => return Err(unknown(p, Self::NAME)),
         };
-        let lib = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
+        let lib = kirchhoff::library(ctx)?;
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;
