@@ -380,6 +380,85 @@ mod tests {
         );
     }
 }
+/// Independent check against SciPy (benches/scipy/kirchhoff_bdf.py, which wrote the fixture
+/// tests/data/kirchhoff_scipy.json): the same discretisation written densely in numpy (G
+/// assembled, LAPACK solve), numpy's eigen-decomposition for λ(Γ), and `solve_ivp(BDF)` at
+/// rtol = 1e-8 for the time to 90°.
+#[cfg(test)]
+mod scipy_check {
+    use super::*;
+    use crate::theory::kirchhoff::stability::linear_mode;
+
+    #[derive(serde::Deserialize)]
+    struct Fixture {
+        n: usize,
+        rhs: Vec<RhsCase>,
+        growth_rate: Vec<RateCase>,
+        t90: Vec<T90Case>,
+    }
+    #[derive(serde::Deserialize)]
+    struct RhsCase {
+        gamma: f64,
+        phi_t: Vec<f64>,
+    }
+    #[derive(serde::Deserialize)]
+    struct RateCase {
+        gamma: f64,
+        lambda: f64,
+    }
+    #[derive(serde::Deserialize)]
+    struct T90Case {
+        gamma: f64,
+        t90_t0: f64,
+    }
+
+    /// Right-hand side to 1e-10 of its scale (two exact solves of one linear system, dense
+    /// LAPACK against O(n)); λ to 1e-9 relative; t₉₀ of the default run (rtol = 3e-3) within
+    /// 2e-3 — its time-stepping error, measured 1.6e-3 at Γ = 100 and 1.4e-3 at Γ = 1000 — and
+    /// of a tight run (rtol = 1e-6) within 2e-6 (measured 5e-7 and 3e-7).
+    #[test]
+    fn scipy_fixture_agrees() {
+        let text = include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/kirchhoff_scipy.json"
+        ));
+        let fx: Fixture = serde_json::from_str(text).unwrap();
+        let n = fx.n;
+        let phi: Vec<f64> = (0..n)
+            .map(|i| {
+                let s = (i as f64 + 0.5) / n as f64;
+                1.3 * (3.0 * s).sin() + 0.4 * s
+            })
+            .collect();
+        for case in &fx.rhs {
+            let d = Discretisation::new(n, case.gamma);
+            let mut out = vec![0.0; n];
+            d.rhs(&phi, &mut out, &mut Workspace::new(n));
+            let scale = case.phi_t.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (i, (a, b)) in out.iter().zip(&case.phi_t).enumerate() {
+                assert!((a - b).abs() <= 1e-10 * scale, "Γ={} i={i}: {a} vs {b}", case.gamma);
+            }
+        }
+        for case in &fx.growth_rate {
+            let lm = linear_mode(&Discretisation::new(n, case.gamma)).unwrap();
+            let rel = (lm.growth_rate - case.lambda).abs() / case.lambda;
+            assert!(rel < 1e-9, "Γ={}: λ {} vs {}", case.gamma, lm.growth_rate, case.lambda);
+        }
+        for case in &fx.t90 {
+            for (rtol, tol) in [(3e-3, 2e-3), (1e-6, 2e-6)] {
+                let options = RunOptions {
+                    rtol,
+                    ..RunOptions::default()
+                };
+                let run = buckling_run(case.gamma, &options).unwrap();
+                let t = *run.times.last().unwrap();
+                let rel = (t - case.t90_t0).abs() / case.t90_t0;
+                assert!(rel < tol, "Γ={} rtol={rtol:e}: t90 {t} vs {}", case.gamma, case.t90_t0);
+            }
+        }
+    }
+}
+
 /// Hard cases (issue point 7): near-critical, very stiff, tiny amplitude, fine grid. Each checks
 /// finiteness, the linear-regime growth rate against λ(Γ) and the discrete force balance
 /// G φ_t = D²φ − ΓT at the last state (dense O(n²) residual, independent of the O(n) solve).
