@@ -1,6 +1,7 @@
 //! The profile library (Methods, "Numerics and fitting"): buckling runs for 30 activity
-//! coefficients from just above Γc to L/L_c ≈ 9 (Γ = 9³Γc ≈ 22,000), geometric in Γ, run in
-//! parallel with rayon (results collected in index order, so the library is bit-identical at any
+//! coefficients from just above Γc to L/L_c ≈ 9 (Γ = 9³Γc ≈ 22,000), Γ − Γc geometric
+//! ([`library_gammas`], the workflow's library; [`default_gammas`] is the older set geometric in
+//! Γ), run in parallel with rayon (results collected in index order, so the library is bit-identical at any
 //! thread count), plus the interpolation the profile fit needs: φ linear in s and t, and the
 //! contour x(s), y(s) with the head at the origin.
 
@@ -249,3 +250,40 @@ mod tests {
     }
 }
 
+
+#[cfg(test)]
+mod dense_reference {
+    use super::*;
+    use crate::theory::kirchhoff::StageMethod;
+
+    /// The workflow's 30-Γ library with the analytic Jacobian and banded stages against the
+    /// same library with the dense finite-difference reference path. ROS2 is a W-method: its
+    /// result depends on the matrix at the level of the local error, and the finite-difference
+    /// Jacobian's absolute error (~10 per entry, δ·f'') is not small against the slow growth
+    /// rates near Γc, so the two libraries differ by the time-stepping error itself (both lie
+    /// ~2e-3 rad from an rtol = 1e-6 run, see `run.rs`'s SciPy check), not by rounding:
+    /// profiles within 1e-2 rad (measured 4.4e-3 at 1.05Γc, 5e-4 at 2.4Γc, 6e-8 at 729Γc),
+    /// times to 90° within 5e-3 relative (measured 2.1e-3).
+    #[test]
+    fn banded_library_matches_dense_reference() {
+        let gammas = library_gammas(critical_gamma().unwrap(), 1.05, 9.0, 30);
+        let banded = profile_library(&gammas, &RunOptions::default()).unwrap();
+        let dense_options = RunOptions {
+            stage_method: StageMethod::DenseFiniteDifference,
+            ..RunOptions::default()
+        };
+        let dense = profile_library(&gammas, &dense_options).unwrap();
+        for (a, b) in banded.entries.iter().zip(&dense.entries) {
+            let dphi = a
+                .profiles
+                .iter()
+                .flatten()
+                .zip(b.profiles.iter().flatten())
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            let dt = (a.times[63] - b.times[63]).abs() / b.times[63];
+            assert!(dphi < 1e-2, "Γ = {}: profiles differ by {dphi:e} rad", a.gamma);
+            assert!(dt < 5e-3, "Γ = {}: t90 differs by {dt:e}", a.gamma);
+        }
+    }
+}
