@@ -7,10 +7,10 @@
 //! Run: `cargo bench --bench theory`
 
 use buckle::theory::critical_gamma;
+use buckle::theory::kirchhoff::RunOptions;
 use buckle::theory::kirchhoff::grid::{Discretisation, Workspace};
 use buckle::theory::kirchhoff::ros2::{BandedKirchhoff, OdeSystem, Ros2, StageSolver};
 use buckle::theory::kirchhoff::stability::{linear_mode, linear_mode_dense};
-use buckle::theory::kirchhoff::RunOptions;
 use buckle::theory::sweep::{library_gammas, profile_library};
 use divan::Bencher;
 

@@ -126,12 +126,15 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
     }
     let record = LibraryRecord::deserialize(&a.record)
         .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))?;
-    let table = a.tables.get(PROFILE_TABLE).ok_or_else(|| {
-        Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'"))
-    })?;
+    let table = a
+        .tables
+        .get(PROFILE_TABLE)
+        .ok_or_else(|| Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'")))?;
     let bad = |what: String| Error::failed(format!("input {id}, table {PROFILE_TABLE}: {what}"));
     let f64s = |name: &str| -> Result<Vec<f64>> {
-        let col = table.column(name).map_err(|e| bad(format!("column {name}: {e}")))?;
+        let col = table
+            .column(name)
+            .map_err(|e| bad(format!("column {name}: {e}")))?;
         let ca = col.f64().map_err(|e| bad(format!("column {name}: {e}")))?;
         ca.iter()
             .enumerate()
@@ -139,7 +142,9 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
             .collect()
     };
     let u32s = |name: &str| -> Result<Vec<u32>> {
-        let col = table.column(name).map_err(|e| bad(format!("column {name}: {e}")))?;
+        let col = table
+            .column(name)
+            .map_err(|e| bad(format!("column {name}: {e}")))?;
         let ca = col.u32().map_err(|e| bad(format!("column {name}: {e}")))?;
         ca.iter()
             .enumerate()
@@ -172,9 +177,12 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
         })
         .collect();
     for (row, &k) in entry.iter().enumerate() {
-        let e = entries
-            .get_mut(k as usize)
-            .ok_or_else(|| bad(format!("row {row}, column entry: {k} ≥ {} entries", record.gammas.len())))?;
+        let e = entries.get_mut(k as usize).ok_or_else(|| {
+            bad(format!(
+                "row {row}, column entry: {k} ≥ {} entries",
+                record.gammas.len()
+            ))
+        })?;
         e.times.push(time[row]);
         e.head_angles.push(head[row]);
         e.profiles.push(phi.iter().map(|col| col[row]).collect());

@@ -250,7 +250,6 @@ mod tests {
     }
 }
 
-
 #[cfg(test)]
 mod dense_reference {
     use super::*;
@@ -282,7 +281,11 @@ mod dense_reference {
                 .map(|(x, y)| (x - y).abs())
                 .fold(0.0, f64::max);
             let dt = (a.times[63] - b.times[63]).abs() / b.times[63];
-            assert!(dphi < 1e-2, "Γ = {}: profiles differ by {dphi:e} rad", a.gamma);
+            assert!(
+                dphi < 1e-2,
+                "Γ = {}: profiles differ by {dphi:e} rad",
+                a.gamma
+            );
             assert!(dt < 5e-3, "Γ = {}: t90 differs by {dt:e}", a.gamma);
         }
     }

@@ -57,7 +57,10 @@ impl BandMatrix {
         let in_band = j + self.kl >= i && j <= i + self.ku;
         match self.index(i, j) {
             Some(k) if in_band => self.data[k] = value,
-            _ => panic!("band entry ({i}, {j}) outside kl = {}, ku = {}", self.kl, self.ku),
+            _ => panic!(
+                "band entry ({i}, {j}) outside kl = {}, ku = {}",
+                self.kl, self.ku
+            ),
         }
     }
 
@@ -132,7 +135,11 @@ impl BandMatrix {
             if pivot == 0.0 || !pivot.is_finite() {
                 return None;
             }
-            if pivot > 0.0 { pos += 1 } else { neg += 1 }
+            if pivot > 0.0 {
+                pos += 1
+            } else {
+                neg += 1
+            }
             let last = (k + b).min(n - 1);
             for i in k + 1..=last {
                 let l = a.get(i, k) / pivot;
@@ -186,7 +193,11 @@ mod tests {
         let mut dense = DMatrix::zeros(n, n);
         for i in 0..n {
             for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
-                let (p, q) = if symmetric { (i.min(j), i.max(j)) } else { (i, j) };
+                let (p, q) = if symmetric {
+                    (i.min(j), i.max(j))
+                } else {
+                    (i, j)
+                };
                 // Small diagonal: pivoting must happen.
                 let v = ((3 * p + 7 * q) % 11) as f64 - 5.0 + if i == j { 0.01 } else { 0.0 };
                 a.set(i, j, v);

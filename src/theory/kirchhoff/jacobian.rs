@@ -266,8 +266,14 @@ mod tests {
                     worst = worst.max((fd - j[(i, k)]).abs());
                 }
             }
-            eprintln!("n={n} Γ={gamma}: max|J − J_fd| / max|J| = {:e}", worst / scale);
-            assert!(worst <= 1e-6 * scale, "n={n} Γ={gamma}: {worst:e} vs {scale:e}");
+            eprintln!(
+                "n={n} Γ={gamma}: max|J − J_fd| / max|J| = {:e}",
+                worst / scale
+            );
+            assert!(
+                worst <= 1e-6 * scale,
+                "n={n} Γ={gamma}: {worst:e} vs {scale:e}"
+            );
         }
     }
 

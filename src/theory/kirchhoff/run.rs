@@ -12,7 +12,9 @@
 //! within `max_steps` steps or before t = `max_time_growth_units`/λ (slow growth just above Γc).
 
 use super::grid::{Discretisation, Workspace};
-use super::ros2::{BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor};
+use super::ros2::{
+    BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor,
+};
 use super::stability::linear_mode;
 use crate::theory::TheoryError;
 
@@ -161,6 +163,16 @@ fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
 }
 
 /// Runs the Kirchhoff method of lines at Γ from the linear mode (see the module doc).
+///
+/// ```
+/// use buckle::theory::kirchhoff::{RunOptions, RunStatus, buckling_run};
+/// let run = buckling_run(100.0, &RunOptions::default()).unwrap();
+/// assert_eq!(run.status, RunStatus::Buckled);
+/// // 64 snapshots from the linear mode at 1e-3 rad to the head at 90°, in units of t₀.
+/// assert_eq!(run.profiles.len(), 64);
+/// assert!((run.head_angles[63] - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+/// assert!(run.linear_growth_rate > 900.0 && run.linear_growth_rate < 1000.0);
+/// ```
 pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, TheoryError> {
     validate(gamma, options)?;
     let d = Discretisation::new(options.n, gamma);
@@ -436,13 +448,23 @@ mod scipy_check {
             d.rhs(&phi, &mut out, &mut Workspace::new(n));
             let scale = case.phi_t.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for (i, (a, b)) in out.iter().zip(&case.phi_t).enumerate() {
-                assert!((a - b).abs() <= 1e-10 * scale, "Γ={} i={i}: {a} vs {b}", case.gamma);
+                assert!(
+                    (a - b).abs() <= 1e-10 * scale,
+                    "Γ={} i={i}: {a} vs {b}",
+                    case.gamma
+                );
             }
         }
         for case in &fx.growth_rate {
             let lm = linear_mode(&Discretisation::new(n, case.gamma)).unwrap();
             let rel = (lm.growth_rate - case.lambda).abs() / case.lambda;
-            assert!(rel < 1e-9, "Γ={}: λ {} vs {}", case.gamma, lm.growth_rate, case.lambda);
+            assert!(
+                rel < 1e-9,
+                "Γ={}: λ {} vs {}",
+                case.gamma,
+                lm.growth_rate,
+                case.lambda
+            );
         }
         for case in &fx.t90 {
             for (rtol, tol) in [(3e-3, 2e-3), (1e-6, 2e-6)] {
@@ -453,7 +475,12 @@ mod scipy_check {
                 let run = buckling_run(case.gamma, &options).unwrap();
                 let t = *run.times.last().unwrap();
                 let rel = (t - case.t90_t0).abs() / case.t90_t0;
-                assert!(rel < tol, "Γ={} rtol={rtol:e}: t90 {t} vs {}", case.gamma, case.t90_t0);
+                assert!(
+                    rel < tol,
+                    "Γ={} rtol={rtol:e}: t90 {t} vs {}",
+                    case.gamma,
+                    case.t90_t0
+                );
             }
         }
     }

@@ -147,7 +147,11 @@ pub fn linear_mode_dense(d: &Discretisation) -> Result<LinearMode, TheoryError> 
 }
 
 /// v = Eψ + c·1 with c from M v = λ v, normalised to unit head angle.
-fn finish_mode(d: &Discretisation, lambda: f64, mut v: DVector<f64>) -> Result<LinearMode, TheoryError> {
+fn finish_mode(
+    d: &Discretisation,
+    lambda: f64,
+    mut v: DVector<f64>,
+) -> Result<LinearMode, TheoryError> {
     let n = d.n;
     let mut mv = vec![0.0; n];
     d.linear_rhs(v.as_slice(), &mut mv);
@@ -283,8 +287,13 @@ fn congruent_symmetric_part(d: &Discretisation) -> BandMatrix {
     let n = d.n;
     const B: usize = 3;
     let mut y = BandMatrix::zeros(n, B, B);
-    let (mut p, mut kp, mut a1, mut a2, mut out) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut p, mut kp, mut a1, mut a2, mut out) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n],
+    );
     for colour in 0..(2 * B + 1) {
         for (j, x) in p.iter_mut().enumerate() {
             *x = if j % (2 * B + 1) == colour { 1.0 } else { 0.0 };
@@ -351,7 +360,9 @@ fn real_part_bound(d: &Discretisation) -> Result<f64, TheoryError> {
         hi *= 4.0;
         steps += 1;
         if steps > 100 {
-            return Err(TheoryError::LinearAlgebra("no upper bound on the spectrum".into()));
+            return Err(TheoryError::LinearAlgebra(
+                "no upper bound on the spectrum".into(),
+            ));
         }
     }
     // σ only has to lie above λ₁; 1e-3 of it costs a few inverse iterations at most.
@@ -372,7 +383,11 @@ fn banded_linear_mode(d: &Discretisation) -> Result<LinearMode, TheoryError> {
     let m = n - 1;
     let r = reduced_band(d);
     let r_norm = (0..m)
-        .map(|i| (i.saturating_sub(2)..=(i + 2).min(m - 1)).map(|j| r.get(i, j).abs()).sum::<f64>())
+        .map(|i| {
+            (i.saturating_sub(2)..=(i + 2).min(m - 1))
+                .map(|j| r.get(i, j).abs())
+                .sum::<f64>()
+        })
         .fold(0.0, f64::max);
     let bound = real_part_bound(d)?;
     let shifted = |shift: f64| -> Result<super::band::BandLu, TheoryError> {
@@ -395,7 +410,9 @@ fn banded_linear_mode(d: &Discretisation) -> Result<LinearMode, TheoryError> {
         lu.solve_mut(&mut z);
         let norm = z.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(norm.is_finite() && norm > 0.0) {
-            return Err(TheoryError::LinearAlgebra("inverse iteration broke down".into()));
+            return Err(TheoryError::LinearAlgebra(
+                "inverse iteration broke down".into(),
+            ));
         }
         z.iter_mut().for_each(|x| *x /= norm);
         r.mul_vec(&z, &mut rz);
@@ -425,7 +442,9 @@ fn banded_linear_mode(d: &Discretisation) -> Result<LinearMode, TheoryError> {
         lu.solve_mut(&mut psi);
         let norm = psi.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(norm.is_finite() && norm > 0.0) {
-            return Err(TheoryError::LinearAlgebra("inverse iteration broke down".into()));
+            return Err(TheoryError::LinearAlgebra(
+                "inverse iteration broke down".into(),
+            ));
         }
         psi.iter_mut().for_each(|x| *x /= norm);
     }
@@ -517,7 +536,13 @@ mod tests {
         let gc = critical_gamma().unwrap();
         let excess = crate::theory::sweep::geometric_gammas(0.05 * gc, 728.0 * gc, 30);
         let mut cases: Vec<(usize, f64)> = excess.iter().map(|x| (64, gc + x)).collect();
-        cases.extend([(64, 20.0), (64, 0.9 * gc), (16, 100.0), (128, 1000.0), (256, 5000.0)]);
+        cases.extend([
+            (64, 20.0),
+            (64, 0.9 * gc),
+            (16, 100.0),
+            (128, 1000.0),
+            (256, 5000.0),
+        ]);
         for (n, g) in cases {
             let d = Discretisation::new(n, g);
             let fast = banded_linear_mode(&d).unwrap_or_else(|e| panic!("n={n} Γ={g}: {e}"));

@@ -6,10 +6,12 @@
 //! J k = P ρ + N δq with P δq = N ρ + x∘k and ρ = (∂r/∂φ)k − q∘k, where P, N are tridiagonal
 //! (the Green's operator K, rotated into the local frame) and the only non-local part of ρ is
 //! the pair of tail sums A_i = Σ_{j>i} c_j k_j, B_i = Σ_{j>i} s_j k_j, which obey the
-//! two-term recurrences A_i = A_{i+1} + c_{i+1}k_{i+1}, A_{n−1} = 0. Substituting δx = J k =
-//! (k − g)/ε — i.e. multiplying the stage through by the tridiagonal operator P + N P⁻¹ N ↦
-//! its factors P, N — turns (I − εJ)k = g into a system for u_i = (k, ρ, δq, A, B)_i in which
-//! equation block i touches only nodes i−1, i, i+1:
+//! two-term recurrences A_i = A_{i+1} + c_{i+1}k_{i+1}, A_{n−1} = 0. The stage says
+//! J k = (k − g)/ε; instead of applying the dense J = (P + N P⁻¹ N)(∂r/∂φ − q) + N P⁻¹ X,
+//! multiply through by the rotated Green's operator 𝔅 = [[P, N], [−N, P]] (block tridiagonal,
+//! 𝔅[ρ; δq] = [J k; X k]) — that is, keep ρ, δq and the tail sums as unknowns. Then
+//! (I − εJ)k = g becomes a system for u_i = (k, ρ, δq, A, B)_i in which equation block i
+//! touches only nodes i−1, i, i+1:
 //!
 //! ```text
 //! E1  k_i − ε(Pρ)_i − ε(Nδq)_i                                   = g_i
@@ -146,8 +148,9 @@ impl BandedStage {
                 "stage factorisation needs ε = γh > 0, got {eps}"
             )));
         }
-        let singular =
-            |i: usize| TheoryError::LinearAlgebra(format!("stage block {i} of {n} singular (ε = {eps:e})"));
+        let singular = |i: usize| {
+            TheoryError::LinearAlgebra(format!("stage block {i} of {n} singular (ε = {eps:e})"))
+        };
         for i in (0..n).rev() {
             let mut d = self.diagonal_block(i, eps);
             let mut c = if i + 1 < n {
@@ -164,7 +167,11 @@ impl BandedStage {
             // (1 and ε/h² in E1, 1/h² in E3), and pivoting across unscaled rows would mix them.
             let mut g_scale = 1.0;
             for row in 0..5 {
-                let big = d.row(row).amax().max(c.row(row).amax()).max(a.row(row).amax());
+                let big = d
+                    .row(row)
+                    .amax()
+                    .max(c.row(row).amax())
+                    .max(a.row(row).amax());
                 let scale = 1.0 / big;
                 d.row_mut(row).scale_mut(scale);
                 c.row_mut(row).scale_mut(scale);
@@ -183,12 +190,16 @@ impl BandedStage {
             }
             let lu = d.lu();
             let u = lu.u();
-            let smallest = (0..5).map(|k| u[(k, k)].abs()).fold(f64::INFINITY, f64::min);
+            let smallest = (0..5)
+                .map(|k| u[(k, k)].abs())
+                .fold(f64::INFINITY, f64::min);
             if !(smallest.is_finite() && smallest > 0.0) {
                 return Err(singular(i));
             }
             let dc = lu.solve(&c).ok_or_else(|| singular(i))?;
-            let de = lu.solve(&Vector5::new(g_scale, 0.0, 0.0, 0.0, 0.0)).ok_or_else(|| singular(i))?;
+            let de = lu
+                .solve(&Vector5::new(g_scale, 0.0, 0.0, 0.0, 0.0))
+                .ok_or_else(|| singular(i))?;
             for row in 0..5 {
                 for col in 0..5 {
                     self.dinv_c[i][5 * row + col] = dc[(row, col)];
@@ -238,7 +249,10 @@ impl BandedStage {
             let (x, y) = (&self.x_top[i], &self.y[i]);
             let mut u = [0.0; 3];
             for row in 0..3 {
-                u[row] = y[row] - x[3 * row] * prev[0] - x[3 * row + 1] * prev[1] - x[3 * row + 2] * prev[2];
+                u[row] = y[row]
+                    - x[3 * row] * prev[0]
+                    - x[3 * row + 1] * prev[1]
+                    - x[3 * row + 2] * prev[2];
             }
             k[i] = u[0];
             prev = u;
@@ -271,8 +285,13 @@ mod tests {
     /// condition number of W = I − εJ itself reaches ~1e8, which bounds either solve).
     #[test]
     fn banded_stage_matches_dense_solve() {
-        for &(n, gamma) in &[(2usize, 50.0), (7, 120.0), (64, 35.0), (64, 22_000.0), (256, 1e3)]
-        {
+        for &(n, gamma) in &[
+            (2usize, 50.0),
+            (7, 120.0),
+            (64, 35.0),
+            (64, 22_000.0),
+            (256, 1e3),
+        ] {
             let d = Discretisation::new(n, gamma);
             let phi = bent(n);
             let mut stage = BandedStage::new(&d);
@@ -287,9 +306,8 @@ mod tests {
                 let w = DMatrix::identity(n, n) - &j * eps;
                 let dense = w.clone().lu().solve(&gv).unwrap();
                 let w_norm = w.row_iter().map(|r| r.abs().sum()).fold(0.0, f64::max);
-                let backward = |x: &DVector<f64>| {
-                    (&w * x - &gv).amax() / (w_norm * x.amax() + gv.amax())
-                };
+                let backward =
+                    |x: &DVector<f64>| (&w * x - &gv).amax() / (w_norm * x.amax() + gv.amax());
                 let kv = DVector::from_vec(k.clone());
                 let (b_banded, b_dense) = (backward(&kv), backward(&dense));
                 let forward = (&kv - &dense).amax() / dense.amax();
