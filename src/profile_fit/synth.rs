@@ -62,8 +62,11 @@ pub struct SynthOptions {
 impl Default for SynthOptions {
     fn default() -> Self {
         SynthOptions {
+            // The dense reference path: the committed synthetic data were generated with it,
+            // and it keeps the generator independent of the banded solver the fits use.
             run: RunOptions {
                 snapshots: 512,
+                stage_method: crate::theory::kirchhoff::StageMethod::DenseFiniteDifference,
                 ..RunOptions::default()
             },
             contact_head_angle_rad: 3f64.to_radians(),

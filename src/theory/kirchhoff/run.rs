@@ -15,7 +15,7 @@ use super::grid::{Discretisation, Workspace};
 use super::ros2::{
     BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor,
 };
-use super::stability::linear_mode;
+use super::stability::{linear_mode, linear_mode_dense};
 use crate::theory::TheoryError;
 
 /// How the Rosenbrock stages get their Jacobian and solve.
@@ -25,7 +25,8 @@ pub enum StageMethod {
     /// The analytic Jacobian and the O(n) banded stage solve (`stage.rs`).
     #[default]
     AnalyticBanded,
-    /// A finite-difference Jacobian and a dense LU: the O(n³) reference.
+    /// The O(n³) reference, the solver as it was before the banded one: a finite-difference
+    /// Jacobian and a dense LU for the stages, the dense Schur decomposition for the linear mode.
     DenseFiniteDifference,
 }
 
@@ -214,7 +215,10 @@ fn integrate<L: StageSolver>(
     solver: L,
 ) -> Result<BucklingRun, TheoryError> {
     let (n, gamma) = (d.n, d.gamma);
-    let mode = linear_mode(&d)?;
+    let mode = match options.stage_method {
+        StageMethod::AnalyticBanded => linear_mode(&d)?,
+        StageMethod::DenseFiniteDifference => linear_mode_dense(&d)?,
+    };
     let lambda = mode.growth_rate;
     let mut y: Vec<f64> = mode
         .mode

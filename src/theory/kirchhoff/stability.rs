@@ -143,19 +143,19 @@ pub fn linear_mode_dense(d: &Discretisation) -> Result<LinearMode, TheoryError> 
     for i in 1..n {
         v[i] = v[i - 1] + psi[i - 1];
     }
-    finish_mode(d, lambda, v)
+    let mv = &m * &v;
+    finish_mode(d, lambda, v, mv)
 }
 
-/// v = Eψ + c·1 with c from M v = λ v, normalised to unit head angle.
+/// v = Eψ + c·1 with c from M v = λ v (`mv` = M v), normalised to unit head angle.
 fn finish_mode(
     d: &Discretisation,
     lambda: f64,
     mut v: DVector<f64>,
+    mv: DVector<f64>,
 ) -> Result<LinearMode, TheoryError> {
     let n = d.n;
-    let mut mv = vec![0.0; n];
-    d.linear_rhs(v.as_slice(), &mut mv);
-    let w = DVector::from_vec(mv) - &v * lambda;
+    let w = mv - &v * lambda;
     let mu = w.mean();
     let c = if lambda.abs() > 1e-300 {
         mu / lambda
@@ -452,7 +452,9 @@ fn banded_linear_mode(d: &Discretisation) -> Result<LinearMode, TheoryError> {
     for i in 1..n {
         v[i] = v[i - 1] + psi[i - 1];
     }
-    finish_mode(d, lambda, v)
+    let mut mv = vec![0.0; n];
+    d.linear_rhs(v.as_slice(), &mut mv);
+    finish_mode(d, lambda, v, DVector::from_vec(mv))
 }
 
 /// Growth rate λ(Γ) at resolution n.
