@@ -12,9 +12,23 @@
 //! within `max_steps` steps or before t = `max_time_growth_units`/λ (slow growth just above Γc).
 
 use super::grid::{Discretisation, Workspace};
-use super::ros2::{OdeSystem, Ros2, step_factor};
-use super::stability::linear_mode;
+use super::ros2::{
+    BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor,
+};
+use super::stability::{linear_mode, linear_mode_dense};
 use crate::theory::TheoryError;
+
+/// How the Rosenbrock stages get their Jacobian and solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StageMethod {
+    /// The analytic Jacobian and the O(n) banded stage solve (`stage.rs`).
+    #[default]
+    AnalyticBanded,
+    /// The O(n³) reference, the solver as it was before the banded one: a finite-difference
+    /// Jacobian and a dense LU for the stages, the dense Schur decomposition for the linear mode.
+    DenseFiniteDifference,
+}
 
 /// Options of a buckling run.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -38,6 +52,9 @@ pub struct RunOptions {
     pub max_jacobian_age: usize,
     /// Give up after this many linear e-folding times 1/λ.
     pub max_time_growth_units: f64,
+    /// The stage linear algebra; the banded analytic one unless a test asks for the reference.
+    #[serde(default)]
+    pub stage_method: StageMethod,
 }
 
 impl Default for RunOptions {
@@ -51,6 +68,7 @@ impl Default for RunOptions {
             max_steps: 20_000,
             max_jacobian_age: 40,
             max_time_growth_units: 1.0e4,
+            stage_method: StageMethod::AnalyticBanded,
         }
     }
 }
@@ -146,11 +164,61 @@ fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
 }
 
 /// Runs the Kirchhoff method of lines at Γ from the linear mode (see the module doc).
+///
+/// ```
+/// use buckle::theory::kirchhoff::{RunOptions, RunStatus, buckling_run};
+/// let run = buckling_run(100.0, &RunOptions::default()).unwrap();
+/// assert_eq!(run.status, RunStatus::Buckled);
+/// // 64 snapshots from the linear mode at 1e-3 rad to the head at 90°, in units of t₀.
+/// assert_eq!(run.profiles.len(), 64);
+/// assert!((run.head_angles[63] - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+/// assert!(run.linear_growth_rate > 900.0 && run.linear_growth_rate < 1000.0);
+/// ```
 pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, TheoryError> {
     validate(gamma, options)?;
-    let n = options.n;
-    let d = Discretisation::new(n, gamma);
-    let mode = linear_mode(&d)?;
+    let d = Discretisation::new(options.n, gamma);
+    match options.stage_method {
+        StageMethod::AnalyticBanded => {
+            let solver = BandedKirchhoff::new(&d);
+            integrate(d, options, solver)
+        }
+        StageMethod::DenseFiniteDifference => {
+            let solver = DenseFiniteDifference::new(options.n);
+            integrate(d, options, solver)
+        }
+    }
+}
+
+/// States and derivatives at the accepted steps, flat (row k = step k), for dense output.
+struct Trajectory {
+    n: usize,
+    ts: Vec<f64>,
+    ys: Vec<f64>,
+    fs: Vec<f64>,
+}
+
+impl Trajectory {
+    fn push(&mut self, t: f64, y: &[f64], f: &[f64]) {
+        self.ts.push(t);
+        self.ys.extend_from_slice(y);
+        self.fs.extend_from_slice(f);
+    }
+    fn knot(&self, k: usize) -> Knot<'_> {
+        let r = k * self.n..(k + 1) * self.n;
+        (self.ts[k], &self.ys[r.clone()], &self.fs[r])
+    }
+}
+
+fn integrate<L: StageSolver>(
+    d: Discretisation,
+    options: &RunOptions,
+    solver: L,
+) -> Result<BucklingRun, TheoryError> {
+    let (n, gamma) = (d.n, d.gamma);
+    let mode = match options.stage_method {
+        StageMethod::AnalyticBanded => linear_mode(&d)?,
+        StageMethod::DenseFiniteDifference => linear_mode_dense(&d)?,
+    };
     let lambda = mode.growth_rate;
     let mut y: Vec<f64> = mode
         .mode
@@ -161,15 +229,18 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         d: d.clone(),
         ws: Workspace::new(n),
     };
-    let mut ros = Ros2::new(n, options.rtol);
+    let mut ros = Ros2::with_solver(n, options.rtol, solver);
     ros.max_jacobian_age = options.max_jacobian_age.max(1);
     let mut f = vec![0.0; n];
     sys.rhs(&y, &mut f);
     ros.rhs_evaluations += 1;
-    // Trajectory of accepted steps: (t, y, f) for dense output.
-    let mut ts = vec![0.0];
-    let mut ys = vec![y.clone()];
-    let mut fs = vec![f.clone()];
+    let mut traj = Trajectory {
+        n,
+        ts: Vec::new(),
+        ys: Vec::new(),
+        fs: Vec::new(),
+    };
+    traj.push(0.0, &y, &f);
     let head0 = d.head_angle(&y);
     let mut trajectory = vec![(0.0, head0)];
     let rate_scale = lambda.abs().max(1.0);
@@ -179,10 +250,10 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
     let mut t = 0.0;
     let mut status = RunStatus::Stagnated;
     while accepted + rejected < options.max_steps && t < t_max {
-        let out = ros.step(&mut sys, &y, &f, h)?;
-        if out.error > 1.0 || !out.y_new.iter().all(|x| x.is_finite()) {
+        let error = ros.step(&mut sys, &y, &f, h)?;
+        if error > 1.0 || !ros.y_new().iter().all(|x| x.is_finite()) {
             rejected += 1;
-            h *= step_factor(out.error).min(0.5);
+            h *= step_factor(error).min(0.5);
             ros.invalidate_jacobian();
             if h < 1e-14 * (t + h).max(1e-300) {
                 return Err(TheoryError::Integration {
@@ -194,13 +265,11 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         }
         accepted += 1;
         t += h;
-        y = out.y_new;
+        ros.take_y_new(&mut y);
         sys.rhs(&y, &mut f);
         ros.rhs_evaluations += 1;
         let head = d.head_angle(&y);
-        ts.push(t);
-        ys.push(y.clone());
-        fs.push(f.clone());
+        traj.push(t, &y, &f);
         trajectory.push((t, head));
         if head >= options.final_head_angle {
             status = RunStatus::Buckled;
@@ -211,7 +280,7 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
             break;
         }
         // Keep h (and the factorisation) unless the controller asks for a clear change.
-        let factor = step_factor(out.error);
+        let factor = step_factor(error);
         if !(0.9..=1.5).contains(&factor) {
             h *= factor;
         }
@@ -235,18 +304,13 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
         return Ok(run);
     }
     // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
-    let k = ts.len() - 1;
+    let k = traj.ts.len() - 1;
     let mut buf = vec![0.0; n];
     let head_at = |tq: f64, buf: &mut [f64]| {
-        hermite(
-            (ts[k - 1], &ys[k - 1], &fs[k - 1]),
-            (ts[k], &ys[k], &fs[k]),
-            tq,
-            buf,
-        );
+        hermite(traj.knot(k - 1), traj.knot(k), tq, buf);
         d.head_angle(buf)
     };
-    let (mut lo, mut hi) = (ts[k - 1], ts[k]);
+    let (mut lo, mut hi) = (traj.ts[k - 1], traj.ts[k]);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
         if head_at(mid, &mut buf) >= options.final_head_angle {
@@ -260,16 +324,11 @@ pub fn buckling_run(gamma: f64, options: &RunOptions) -> Result<BucklingRun, The
     let mut seg = 0usize;
     for j in 0..m {
         let tq = t_end * j as f64 / (m - 1) as f64;
-        while seg + 1 < ts.len() - 1 && ts[seg + 1] < tq {
+        while seg + 1 < k && traj.ts[seg + 1] < tq {
             seg += 1;
         }
         let mut phi = vec![0.0; n];
-        hermite(
-            (ts[seg], &ys[seg], &fs[seg]),
-            (ts[seg + 1], &ys[seg + 1], &fs[seg + 1]),
-            tq,
-            &mut phi,
-        );
+        hermite(traj.knot(seg), traj.knot(seg + 1), tq, &mut phi);
         run.head_angles.push(d.head_angle(&phi));
         run.times.push(tq);
         run.profiles.push(phi);
@@ -337,6 +396,100 @@ mod tests {
         );
     }
 }
+/// Independent check against SciPy (benches/scipy/kirchhoff_bdf.py, which wrote the fixture
+/// tests/data/kirchhoff_scipy.json): the same discretisation written densely in numpy (G
+/// assembled, LAPACK solve), numpy's eigen-decomposition for λ(Γ), and `solve_ivp(BDF)` at
+/// rtol = 1e-8 for the time to 90°.
+#[cfg(test)]
+mod scipy_check {
+    use super::*;
+    use crate::theory::kirchhoff::stability::linear_mode;
+
+    #[derive(serde::Deserialize)]
+    struct Fixture {
+        n: usize,
+        rhs: Vec<RhsCase>,
+        growth_rate: Vec<RateCase>,
+        t90: Vec<T90Case>,
+    }
+    #[derive(serde::Deserialize)]
+    struct RhsCase {
+        gamma: f64,
+        phi_t: Vec<f64>,
+    }
+    #[derive(serde::Deserialize)]
+    struct RateCase {
+        gamma: f64,
+        lambda: f64,
+    }
+    #[derive(serde::Deserialize)]
+    struct T90Case {
+        gamma: f64,
+        t90_t0: f64,
+    }
+
+    /// Right-hand side to 1e-10 of its scale (two exact solves of one linear system, dense
+    /// LAPACK against O(n)); λ to 1e-9 relative; t₉₀ of the default run (rtol = 3e-3) within
+    /// 2e-3 — its time-stepping error, measured 1.6e-3 at Γ = 100 and 1.4e-3 at Γ = 1000 — and
+    /// of a tight run (rtol = 1e-6) within 2e-6 (measured 5e-7 and 3e-7).
+    #[test]
+    fn scipy_fixture_agrees() {
+        let text = include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/kirchhoff_scipy.json"
+        ));
+        let fx: Fixture = serde_json::from_str(text).unwrap();
+        let n = fx.n;
+        let phi: Vec<f64> = (0..n)
+            .map(|i| {
+                let s = (i as f64 + 0.5) / n as f64;
+                1.3 * (3.0 * s).sin() + 0.4 * s
+            })
+            .collect();
+        for case in &fx.rhs {
+            let d = Discretisation::new(n, case.gamma);
+            let mut out = vec![0.0; n];
+            d.rhs(&phi, &mut out, &mut Workspace::new(n));
+            let scale = case.phi_t.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (i, (a, b)) in out.iter().zip(&case.phi_t).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-10 * scale,
+                    "Γ={} i={i}: {a} vs {b}",
+                    case.gamma
+                );
+            }
+        }
+        for case in &fx.growth_rate {
+            let lm = linear_mode(&Discretisation::new(n, case.gamma)).unwrap();
+            let rel = (lm.growth_rate - case.lambda).abs() / case.lambda;
+            assert!(
+                rel < 1e-9,
+                "Γ={}: λ {} vs {}",
+                case.gamma,
+                lm.growth_rate,
+                case.lambda
+            );
+        }
+        for case in &fx.t90 {
+            for (rtol, tol) in [(3e-3, 2e-3), (1e-6, 2e-6)] {
+                let options = RunOptions {
+                    rtol,
+                    ..RunOptions::default()
+                };
+                let run = buckling_run(case.gamma, &options).unwrap();
+                let t = *run.times.last().unwrap();
+                let rel = (t - case.t90_t0).abs() / case.t90_t0;
+                assert!(
+                    rel < tol,
+                    "Γ={} rtol={rtol:e}: t90 {t} vs {}",
+                    case.gamma,
+                    case.t90_t0
+                );
+            }
+        }
+    }
+}
+
 /// Hard cases (issue point 7): near-critical, very stiff, tiny amplitude, fine grid. Each checks
 /// finiteness, the linear-regime growth rate against λ(Γ) and the discrete force balance
 /// G φ_t = D²φ − ΓT at the last state (dense O(n²) residual, independent of the O(n) solve).
