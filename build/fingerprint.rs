@@ -8,9 +8,11 @@
 //! - `#[cfg(test)]` items are dropped (tests do not change results),
 //! - `use` and `mod` declarations are reduced to the sorted set of what they import or declare
 //!   (rustfmt reorders both),
-//! - a trailing comma before a closing delimiter is dropped, and a match arm's block holding a
-//!   single expression (`=> { x }`) is read as the bare expression (rustfmt adds and removes
-//!   both as line width demands),
+//! - a trailing comma (before a closing delimiter or the `>` of a generic list) is dropped, and
+//!   a match arm's or closure's block holding a single expression (`=> { x }`, `|a| { x }`) is
+//!   read as the bare expression (rustfmt adds and removes both as line width demands),
+//! - two touching puncts count as one token only when they form a compound operator (`::`,
+//!   `->`, `&&`, `+=` …): whether `<` touches `&` is whitespace, which rustfmt owns,
 //!
 //! so `cargo fmt` or a comment edit leaves every fingerprint unchanged, while any change to code
 //! changes it. Files a module embeds (`include_str!`, `include_bytes!`) are hashed with it.
@@ -325,6 +327,55 @@ fn bound_name<'a>(segs: &'a [String], alias: Option<&'a str>) -> Option<&'a str>
     }
 }
 
+/// The canonical text a file's fingerprint hashes (without its use/mod sets): for tests and
+/// for finding what made two fingerprints differ.
+pub fn canonical_text(source: &str) -> Result<String, String> {
+    parse(source).map(|p| p.text)
+}
+
+/// Pairs of touching puncts that form one operator token.
+const COMPOUND: &[[char; 2]] = &[
+    [':', ':'],
+    ['-', '>'],
+    ['=', '>'],
+    ['=', '='],
+    ['!', '='],
+    ['<', '='],
+    ['>', '='],
+    ['&', '&'],
+    ['|', '|'],
+    ['+', '='],
+    ['-', '='],
+    ['*', '='],
+    ['/', '='],
+    ['%', '='],
+    ['^', '='],
+    ['&', '='],
+    ['|', '='],
+    ['.', '.'],
+    ['.', '='],
+];
+
+/// A block's tokens that hold one expression and nothing else (no statement, no binding).
+fn single_expression(inner: &[TokenTree]) -> bool {
+    !inner.is_empty()
+        && !inner.iter().any(|t| is_punct(t, ';'))
+        && !inner.iter().any(|t| is_ident(t, "let"))
+}
+
+/// The expression of a block `{ x }`, or of `{ return x; }` (rustfmt's block for a diverging
+/// arm `=> return x,` adds the `;`): `None` for any other block.
+fn block_expression(inner: &[TokenTree]) -> Option<&[TokenTree]> {
+    if single_expression(inner) {
+        return Some(inner);
+    }
+    let (last, body) = inner.split_last()?;
+    let diverging = body
+        .first()
+        .is_some_and(|t| is_ident(t, "return") || is_ident(t, "break") || is_ident(t, "continue"));
+    (is_punct(last, ';') && diverging && single_expression(body)).then_some(body)
+}
+
 /// Tokenize and reduce a file.
 fn parse(text: &str) -> Result<Parsed, String> {
     let ts: TokenStream = text
@@ -528,13 +579,11 @@ fn walk(tokens: &[TokenTree], p: &mut Parsed, items: bool) {
             && let Some(TokenTree::Group(g)) = tokens.get(i + 2)
         {
             let inner: Vec<TokenTree> = g.stream().into_iter().collect();
-            let single = g.delimiter() == Delimiter::Brace
-                && !inner.is_empty()
-                && !inner.iter().any(|t| is_punct(t, ';'))
-                && !inner.iter().any(|t| is_ident(t, "let"));
-            if single {
+            if g.delimiter() == Delimiter::Brace
+                && let Some(expr) = block_expression(&inner)
+            {
                 p.text.push_str("=> ");
-                walk(&inner, p, false);
+                walk(expr, p, false);
                 i += 3;
                 if tokens.get(i).is_some_and(|t| is_punct(t, ',')) {
                     i += 1;
@@ -546,8 +595,25 @@ fn walk(tokens: &[TokenTree], p: &mut Parsed, items: bool) {
                 continue;
             }
         }
-        // A trailing comma carries no meaning.
-        if is_punct(&tokens[i], ',') && i + 1 == tokens.len() {
+        // A closure's `|x| { single expression }` reads as `|x| single expression` (rustfmt
+        // adds those braces when a body no longer fits on the line).
+        if i > 0
+            && is_punct(&tokens[i - 1], '|')
+            && let TokenTree::Group(g) = &tokens[i]
+            && g.delimiter() == Delimiter::Brace
+        {
+            let inner: Vec<TokenTree> = g.stream().into_iter().collect();
+            if single_expression(&inner) {
+                walk(&inner, p, false);
+                i += 1;
+                continue;
+            }
+        }
+        // A trailing comma carries no meaning: at the end of a group, or before the `>` that
+        // closes a generic list (`, >` occurs nowhere else).
+        if is_punct(&tokens[i], ',')
+            && (i + 1 == tokens.len() || tokens.get(i + 1).is_some_and(|t| is_punct(t, '>')))
+        {
             i += 1;
             continue;
         }
@@ -568,7 +634,15 @@ fn walk(tokens: &[TokenTree], p: &mut Parsed, items: bool) {
             }
             TokenTree::Punct(q) => {
                 p.text.push(q.as_char());
-                if q.spacing() == Spacing::Alone {
+                // Whether two puncts touch is whitespace, which rustfmt owns (`Vec<&str>` is
+                // `Vec<` `&str>`, wrapped it is `Vec<\n&str,\n>`); only a compound operator
+                // is one token. `<<`/`>>` are left split: generic brackets close that way too.
+                let next = match tokens.get(i + 1) {
+                    Some(TokenTree::Punct(n)) if q.spacing() == Spacing::Joint => Some(n.as_char()),
+                    _ => None,
+                };
+                let compound = next.is_some_and(|n| COMPOUND.contains(&[q.as_char(), n]));
+                if !compound {
                     p.text.push(' ');
                 }
             }

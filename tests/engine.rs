@@ -228,7 +228,7 @@ fn set_makes_exactly_the_step_and_descendants_stale() {
         .into_iter()
         .find(|r| r.id == "b")
         .map(|r| r.reason);
-    assert_eq!(reason.as_deref(), Some("params changed"));
+    assert_eq!(reason.as_deref(), Some("params: value 2.0 → 3.5"));
     assert!(
         e.set_param("b.value=abc").is_err(),
         "type-checked against the kind's params"

@@ -1,8 +1,6 @@
 //! `buckle dag`: the instance graph as Graphviz dot or Mermaid.
 
-use std::sync::Arc;
-
-use super::project::Project;
+use super::project::{Bind, Project};
 use super::{App, Common};
 use crate::error::Result;
 
@@ -14,7 +12,7 @@ pub enum Format {
 
 pub fn dag(app: App, common: &Common, format: Format) -> Result<i32> {
     let mut project = Project::locate(common)?;
-    let engine = project.engine(common, (app.registry)(), Arc::new(()))?;
+    let engine = project.engine(common, app, Bind::Graph)?;
     let g = &engine.graph;
     let mut out = String::new();
     match format {

@@ -47,6 +47,9 @@ pub enum Command {
         instances: Vec<String>,
         #[arg(long)]
         array_task: bool,
+        /// The coordinating run whose measurements this job's are (set by the Slurm executor).
+        #[arg(long, default_value = "", hide = true)]
+        run_id: String,
         #[command(flatten)]
         common: Common,
     },
@@ -71,6 +74,10 @@ pub enum Command {
         /// Rewrite the reference values from this run, keeping its tolerances.
         #[arg(long)]
         bless: bool,
+        /// Reuse the project's cache instead of recomputing everything into a private, empty
+        /// one (faster, but then verify checks the cache as much as the code).
+        #[arg(long)]
+        reuse_cache: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -137,15 +144,20 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
         Command::RunStep {
             instances,
             array_task,
+            run_id,
             common,
-        } => run::run_step(app, &common, &instances, array_task),
+        } => run::run_step(app, &common, &instances, array_task, &run_id),
         Command::Plan {
             targets,
             json,
             common,
         } => plan::plan(app, &common, &targets, json),
         Command::Dag { format, common } => dag::dag(app, &common, format),
-        Command::Verify { bless, common } => verify::verify(app, &common, bless),
+        Command::Verify {
+            bless,
+            reuse_cache,
+            common,
+        } => verify::verify(app, &common, bless, reuse_cache),
         Command::Clean { common } => clean::clean(&common),
         Command::Simulate { scene, out, json } => {
             simulate::simulate_cmd(&scene, out.as_deref(), json)

@@ -1,16 +1,12 @@
 //! `buckle plan`: each needed instance's state, as a table or one JSON array.
 
-use std::sync::Arc;
-
-use super::project::Project;
+use super::project::{Bind, Project};
 use super::{App, Common};
 use crate::error::{Error, Result};
 
 pub fn plan(app: App, common: &Common, targets: &[String], json: bool) -> Result<i32> {
     let mut project = Project::locate(common)?;
-    let engine = project.engine(common, (app.registry)(), Arc::new(()))?;
-    // Validated as `run` validates it, so plan and run refuse the same data the same way.
-    (app.environment)(&project.data_dir)?;
+    let engine = project.engine(common, app, Bind::Plan)?;
     let rows = engine.plan(targets)?;
     if json {
         println!(

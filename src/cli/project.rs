@@ -8,7 +8,7 @@ use serde::Deserialize;
 
 use super::Common;
 use crate::error::{Error, Result};
-use crate::workflow::{Engine, Registry, Spec};
+use crate::workflow::{App, Cache, Engine, Spec};
 
 /// Where a project's files are.
 pub struct Project {
@@ -70,19 +70,32 @@ impl Project {
         })
     }
 
-    /// Parse the workflow and bind it with `registry`, applying `--set` and `--force`.
-    pub fn engine(
-        &mut self,
-        common: &Common,
-        registry: Registry,
-        env: Arc<dyn Any + Send + Sync>,
-    ) -> Result<Engine> {
+    /// The run history (`.buckle/runs/`), whatever cache the run used.
+    pub fn runs_dir(&self) -> PathBuf {
+        self.root.join(".buckle").join("runs")
+    }
+
+    /// Parse the workflow and bind it to the app's kinds and to the data folder the workflow
+    /// names (`data:`), applying `--set` and `--force`. For [`Bind::Run`] the cache lock is
+    /// taken *first*, so the dataset is validated and hashed as it is once this run may start
+    /// (a run that waited on another sees the data as they are after the wait).
+    pub fn engine(&mut self, common: &Common, app: App, bind: Bind) -> Result<Engine> {
+        let lock = match bind {
+            Bind::Run => Some(Cache::open(&self.cache_dir)?.lock()?),
+            Bind::Graph | Bind::Plan => None,
+        };
+        let registry = (app.registry)();
         let file = self.workflow.display().to_string();
         let text = std::fs::read_to_string(&self.workflow)
             .map_err(|e| Error::input(format!("{file}: {e}")))?;
         let spec = Spec::parse(&file, &text, &registry)?;
         self.data_dir = self.root.join(&spec.data);
         let species = species_ids(&self.data_dir)?;
+        let env: Arc<dyn Any + Send + Sync> = match bind {
+            Bind::Graph => Arc::new(()),
+            // plan validates exactly as run does: the same errors, exit 2
+            Bind::Plan | Bind::Run => (app.environment)(&self.data_dir)?,
+        };
         let mut engine = Engine::new(
             registry,
             spec,
@@ -90,7 +103,8 @@ impl Project {
             self.cache_dir.clone(),
             self.data_dir.clone(),
             env,
-        )?;
+        )?
+        .holding(lock);
         for s in &common.sets {
             engine.set_param(s)?;
         }
@@ -99,6 +113,17 @@ impl Project {
         }
         Ok(engine)
     }
+}
+
+/// What a command needs of the project.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bind {
+    /// The graph only (`dag`): no data read.
+    Graph,
+    /// Keys and states (`plan`, `run-step`): the dataset validated, no lock.
+    Plan,
+    /// Running (`run`, `verify`): lock, then the dataset.
+    Run,
 }
 
 /// Threads to use: `--jobs` or all cores.

@@ -5,9 +5,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::Common;
-use super::project::{Project, jobs};
+use super::project::{Bind, Project, jobs};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
+use crate::workflow::record::{KEEP_RUNS, save_run};
 use crate::workflow::slurm::Slurm;
 use crate::workflow::{App, Engine, Executor, Local, Outcome, RunOutcome, RunView, results};
 
@@ -63,15 +64,9 @@ pub fn execute(
     executor: &dyn Executor,
 ) -> Result<(Project, Engine, RunOutcome)> {
     let mut project = Project::locate(common)?;
-    let env = (app.environment)(&project.data_dir)?;
-    let engine = project.engine(common, (app.registry)(), env)?;
+    let engine = project.engine(common, app, Bind::Run)?;
     let outcome = engine.run_with(targets, jobs(common), executor)?;
-    let record =
-        serde_json::to_vec_pretty(&outcome.record).map_err(|e| Error::failed(e.to_string()))?;
-    atomic_write(
-        &project.cache_dir.join("..").join("runs").join("last.json"),
-        &record,
-    )?;
+    save_run(&project.runs_dir(), &outcome.record, KEEP_RUNS)?;
     Ok((project, engine, outcome))
 }
 
@@ -97,7 +92,7 @@ pub fn finish(app: App, project: &Project, engine: &Engine, outcome: &RunOutcome
         let input = outcome.errors.iter().any(|e| e.kind == ErrorKind::Input);
         return Ok(if input { 2 } else { 1 });
     }
-    let merged = results::merge(&outcome.artifacts)?;
+    let merged = results::with_provenance(results::merge(&outcome.artifacts)?, &engine.overrides)?;
     let mut text =
         serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
     text.push('\n');
@@ -121,7 +116,13 @@ pub fn finish(app: App, project: &Project, engine: &Engine, outcome: &RunOutcome
 }
 
 /// `buckle run-step`: compute single instances against the cache, as a cluster job does.
-pub fn run_step(app: App, common: &Common, instances: &[String], array_task: bool) -> Result<i32> {
+pub fn run_step(
+    app: App,
+    common: &Common,
+    instances: &[String],
+    array_task: bool,
+    run_id: &str,
+) -> Result<i32> {
     let chosen: Vec<String> = if array_task {
         let task = std::env::var("SLURM_ARRAY_TASK_ID")
             .ok()
@@ -140,10 +141,10 @@ pub fn run_step(app: App, common: &Common, instances: &[String], array_task: boo
         instances.to_vec()
     };
     let mut project = Project::locate(common)?;
-    let env = (app.environment)(&project.data_dir)?;
-    let engine = project.engine(common, (app.registry)(), env)?;
+    // The coordinating run holds the lock; a job only reads what it was given.
+    let engine = project.engine(common, app, Bind::Plan)?;
     for id in &chosen {
-        let out = engine.run_step(id, jobs(common))?;
+        let out = engine.run_step(id, jobs(common), run_id)?;
         if let Some(e) = out.errors.into_iter().next() {
             return Err(e);
         }

@@ -1,5 +1,6 @@
-//! `buckle verify`: recompute (or reuse) everything, then compare results.json with the
-//! committed `reports/reference/results.json` under the per-key tolerances written there.
+//! `buckle verify`: recompute everything into a private empty cache (or, with `--reuse-cache`,
+//! reuse the project's), then compare results.json with the committed
+//! `reports/reference/results.json` under the per-key tolerances written there.
 //!
 //! Reference format: `{"tolerances": {"default": {"rel": r, "abs": a}, "keys": {"pattern":
 //! {"rel": r, "abs": a}}}, "results": {…same shape as results.json…}}`. A pattern is a dotted
@@ -109,7 +110,28 @@ pub fn compare(reference: &Reference, actual: &Value) -> Vec<Drift> {
     drifts
 }
 
-pub fn verify(app: App, common: &Common, bless: bool) -> Result<i32> {
+/// Recompute everything — into a private, empty cache unless `reuse_cache` — and compare (or,
+/// with `bless`, rewrite the reference values).
+pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Result<i32> {
+    // Removed when verify returns; the project's own cache is never touched.
+    let private = if reuse_cache || common.cache_dir.is_some() {
+        None
+    } else {
+        Some(
+            tempfile::Builder::new()
+                .prefix("buckle-verify-")
+                .tempdir()?,
+        )
+    };
+    let mut common = common.clone();
+    if let Some(dir) = &private {
+        common.cache_dir = Some(dir.path().to_path_buf());
+        eprintln!(
+            "buckle: verify recomputes into an empty cache ({}; --reuse-cache to reuse the project's)",
+            dir.path().display()
+        );
+    }
+    let common = &common;
     let (project, engine, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
     let code = finish(app, &project, &engine, &outcome)?;
     if code != 0 {

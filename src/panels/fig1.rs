@@ -1,7 +1,7 @@
 //! Figure 1: morphology (1a, 1b: synthetic micrographs of single filaments rendered from the
 //! Kirchhoff simulation), the three-point bending test (1c) and the V-trap (1d) schematics.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, species, unknown};
 use super::sim;
 use crate::error::Result;
 use crate::figures::micrograph::micrograph;
@@ -21,6 +21,10 @@ impl StepKind for Fig1Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "fig1_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

@@ -1,7 +1,7 @@
 //! Figure 2: a representative force–deflection measurement with its fit (2a) and the box plot
 //! of bending moduli per species with the p-value (2b).
 
-use super::panel::{PanelOutput, PanelParams, fig, line_of, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, line_of, output, panel_reads, species, unknown};
 use crate::analysis::bending::ForceCurve;
 use crate::error::Result;
 use crate::figures::charts::{
@@ -19,6 +19,10 @@ impl StepKind for Fig2Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "fig2_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

@@ -2,10 +2,10 @@
 //! buckling frequency with the logistic regression, 3d the quantiles of the critical length
 //! distribution, 3e/3f v₀ vs L with Lc(v₀), 3g Lc(v₀) bands with the one-regressor result.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, species, unknown};
 use super::sim;
 use crate::dataset::load::BUCKLING_FILE;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::figures::charts::{
     Axis, Band, BandLines, BoxGroup, BoxPlot, BoxStats, BrokenAxis, ErrorPoint, FrequencyBars,
     FrequencyBin, TwoClassScatter, band_lines, box_plot, frequency_bars, two_class_scatter,
@@ -13,6 +13,7 @@ use crate::figures::charts::{
 use crate::figures::micrograph::micrograph_grid;
 use crate::figures::style::Size;
 use crate::steps::buckling::{BucklingLogistic, VelocityLogistic};
+use crate::steps::data;
 use crate::steps::kirchhoff;
 use crate::steps::theory::CriticalActivity;
 use crate::workflow::{StepContext, StepKind, StepOutput};
@@ -27,12 +28,12 @@ impl StepKind for Fig3Panel {
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         match p.panel.as_str() {
-            "3e" | "3f" => p
-                .species
-                .iter()
-                .map(|s| format!("{s}/{BUCKLING_FILE}"))
-                .collect(),
-            _ => vec![],
+            "3e" | "3f" => panel_reads(
+                p.species
+                    .iter()
+                    .map(|s| data::species_file(s, BUCKLING_FILE)),
+            ),
+            _ => panel_reads([]),
         }
     }
 
@@ -178,12 +179,7 @@ fn fig3d(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
 
 fn scatter(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
-    let rel = format!("{}/{BUCKLING_FILE}", sp.id);
-    ctx.data_path(&rel)?;
-    let rows = &crate::steps::dataset(ctx)?
-        .species(&sp.id)
-        .ok_or_else(|| Error::input(format!("species '{}' has no data", sp.id)))?
-        .buckling;
+    let rows = data::buckling(ctx, &sp.id)?;
     let v = ctx.input::<VelocityLogistic>(&format!("velocity_logistic/{}", sp.id))?;
     let (mut dark, mut light) = (Vec::new(), Vec::new());
     for r in rows {

@@ -2,7 +2,7 @@
 //! event with the best fit, 4b f/v against η (log–log), 4c/4d f and η vs L with the zones of
 //! the critical length distribution.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, skipped, species, unknown};
 use crate::dataset::load::CONTOURS_FILE;
 use crate::error::{Error, Result};
 use crate::figures::charts::{
@@ -12,6 +12,7 @@ use crate::figures::charts::{
 use crate::figures::compose::stack_vertical;
 use crate::figures::style::Size;
 use crate::steps::buckling::{BucklingLogistic, VelocityLogistic};
+use crate::steps::data;
 use crate::steps::forces::ActiveForceStep;
 use crate::steps::profile_fits::{FittedEvent, ProfileFits};
 use crate::workflow::{StepContext, StepKind, StepOutput};
@@ -29,12 +30,12 @@ impl StepKind for Fig4Panel {
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         match p.panel.as_str() {
-            "4a" => p
-                .species
-                .iter()
-                .map(|s| format!("{s}/{CONTOURS_FILE}"))
-                .collect(),
-            _ => vec![],
+            "4a" => panel_reads(
+                p.species
+                    .iter()
+                    .map(|s| data::species_file(s, CONTOURS_FILE)),
+            ),
+            _ => panel_reads([]),
         }
     }
 
@@ -75,10 +76,7 @@ fn fig4a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
     let Some(ev) = characteristic(&fits) else {
         return skipped(p, "fig4", format!("{} has no profile fits", sp.short));
     };
-    ctx.data_path(&format!("{}/{CONTOURS_FILE}", sp.id))?;
-    let rows = crate::steps::dataset(ctx)?
-        .species(&sp.id)
-        .and_then(|s| s.contours.as_ref())
+    let rows = data::contours(ctx, &sp.id)?
         .ok_or_else(|| Error::input(format!("figure 4a: {} has no {CONTOURS_FILE}", sp.id)))?;
     let ov = &ev.fit.overlays;
     let n = ov.len();

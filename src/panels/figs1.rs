@@ -2,7 +2,7 @@
 //! evaporating droplet; S1b three actuation speeds; S1c push vs retract; S1d four filaments.
 
 use super::fig2::curve_series;
-use super::panel::{PanelOutput, PanelParams, fig, line_of, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, line_of, output, panel_reads, species, unknown};
 use crate::analysis::bending::ForceCurve;
 use crate::dataset::schema::Direction;
 use crate::error::Result;
@@ -19,6 +19,10 @@ impl StepKind for FigS1Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "figs1_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

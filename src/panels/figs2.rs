@@ -1,7 +1,7 @@
 //! Figure S2: a collection of buckling events, rendered from the Kirchhoff simulation: one row
 //! per species, four filaments below Lc (straight) and six above (buckled).
 
-use super::panel::{PanelOutput, PanelParams, fig, output, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, species, unknown};
 use super::sim;
 use crate::error::Result;
 use crate::figures::micrograph::micrograph_grid;
@@ -21,6 +21,10 @@ impl StepKind for FigS2Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "figs2_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         if p.panel != "S2" {

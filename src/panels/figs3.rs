@@ -1,7 +1,7 @@
 //! Figure S3: active force f and friction η from the profile fits vs the velocity before
 //! contact.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, skipped, species, unknown};
 use crate::error::Result;
 use crate::figures::charts::{Axis, FitSeries, ScatterFit, Series, scatter_with_fit};
 use crate::figures::style::Size;
@@ -15,6 +15,10 @@ impl StepKind for FigS3Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "figs3_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         let (y, what): (Axis, &str) = match p.panel.as_str() {

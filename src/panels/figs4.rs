@@ -1,11 +1,12 @@
 //! Figure S4: length distributions per species with the logistic buckling probability p(L).
 
-use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, skipped, species, unknown};
 use crate::dataset::load::LENGTHS_FILE;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::figures::charts::{Axis, Histogram, HistogramWithCurve, Series, histogram_with_curve};
 use crate::figures::style::Size;
 use crate::steps::buckling::BucklingLogistic;
+use crate::steps::data;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct FigS4Panel;
@@ -19,27 +20,22 @@ impl StepKind for FigS4Panel {
     const VERSION: u32 = 6;
 
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
-        p.species
-            .iter()
-            .map(|s| format!("{s}/{LENGTHS_FILE}"))
-            .collect()
+        panel_reads(
+            p.species
+                .iter()
+                .map(|s| data::species_file(s, LENGTHS_FILE)),
+        )
     }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         if p.panel != "S4" {
             return Err(unknown(p, Self::NAME));
         }
-        let data = crate::steps::dataset(ctx)?;
         let logistic = ctx.inputs::<BucklingLogistic>("logistic")?;
         let (mut histograms, mut curves, mut notes) = (Vec::new(), Vec::new(), Vec::new());
         for id in &p.species {
             let sp = species(ctx, id)?;
-            ctx.data_path(&format!("{id}/{LENGTHS_FILE}"))?;
-            let rows = data
-                .species(id)
-                .ok_or_else(|| Error::input(format!("species '{id}' has no data")))?
-                .lengths
-                .as_ref();
+            let rows = data::lengths(ctx, id)?;
             let Some(rows) = rows else {
                 notes.push(format!("figure S4: {id} has no {LENGTHS_FILE}; skipped"));
                 continue;

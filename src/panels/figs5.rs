@@ -1,6 +1,6 @@
 //! Figure S5: profiles of the full non-linear Kirchhoff theory over time, one panel per Γ.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, unknown};
 use super::sim::nearest_entry;
 use crate::error::{Error, Result};
 use crate::figures::charts::{Axis, Curve, MultiLine, Series, multi_line};
@@ -20,6 +20,10 @@ impl StepKind for FigS5Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "figs5_panel";
     const VERSION: u32 = 6;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         // Γ/Γc of the panels: just above threshold, and L/Lc = 1.5, 3, 6

@@ -8,7 +8,7 @@
 
 use plotters::style::RGBColor;
 
-use super::panel::{PanelOutput, PanelParams, fig, output, unknown};
+use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, unknown};
 use crate::error::Result;
 use crate::figures::charts::{
     Axis, Curve, MultiLine, Series, Trajectories, multi_line, trajectories,
@@ -26,6 +26,10 @@ impl StepKind for FigS6Panel {
     type Output = PanelOutput;
     const NAME: &'static str = "figs6_panel";
     const VERSION: u32 = 7;
+
+    fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
+        panel_reads([])
+    }
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {

@@ -4,9 +4,11 @@
 use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
+use crate::dataset::manifest::MANIFEST_FILE;
 use crate::error::{Error, Result};
 use crate::figures::FigureError;
 use crate::figures::style;
+use crate::steps::data;
 use crate::workflow::{StepContext, StepOutput};
 
 /// A panel step's output: the standalone SVG and the caption the report shows under it. An
@@ -78,11 +80,17 @@ pub fn short_name(name: &str) -> String {
     }
 }
 
+/// What every panel reads: the manifest (species names and the data's source), plus `files`.
+pub fn panel_reads(files: impl IntoIterator<Item = String>) -> Vec<String> {
+    std::iter::once(MANIFEST_FILE.to_string())
+        .chain(files)
+        .collect()
+}
+
 /// Name and fixed colour of species `id` from the manifest.
 pub fn species(ctx: &StepContext, id: &str) -> Result<Sp> {
-    let data = crate::steps::dataset(ctx)?;
     let mut extra = 0;
-    for s in &data.manifest.species {
+    for s in &data::manifest(ctx)?.species {
         let paper = matches!(s.id.as_str(), "oscillatoria_lutea" | "kamptonema_animale");
         if s.id == id {
             return Ok(Sp {
@@ -133,8 +141,7 @@ pub fn unknown(p: &PanelParams, kind: &str) -> Error {
 
 /// Whether the run's data are the synthetic stand-in.
 pub fn synthetic(ctx: &StepContext) -> Result<bool> {
-    Ok(crate::steps::dataset(ctx)?.manifest.source.kind
-        == crate::dataset::manifest::SourceKind::Synthetic)
+    Ok(data::manifest(ctx)?.source.kind == crate::dataset::manifest::SourceKind::Synthetic)
 }
 
 /// A panel left out for lack of data (a species without contours.csv, say): no SVG, the

@@ -66,7 +66,11 @@ pub struct AccuracyCase {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AccuracyRow {
     pub case: AccuracyCase,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub library_build_s: f64,
+    #[serde(skip)]
     pub fit_s: f64,
     pub n_fitted: usize,
     /// `None` when every fit of the case was refused (likewise below).

@@ -11,7 +11,10 @@ use crate::simulate::accuracy::AccuracyTable;
 use crate::simulate::scene::IntegratorKind;
 use crate::steps::kirchhoff::TheoryAccuracy;
 use crate::steps::profile_fits::ProfileAccuracy;
-use crate::workflow::RunView;
+use std::collections::BTreeMap;
+
+use crate::steps::measure;
+use crate::workflow::{Artifact, RunView};
 
 const FLOOR: f64 = 1e-16;
 
@@ -71,29 +74,91 @@ fn panel(
     }))
 }
 
+/// The timings of an accuracy step: its measurements (kept beside the cached entry, never in
+/// it) and a caption note when they come from an earlier run than this one.
+struct Timings<'a> {
+    values: Option<&'a BTreeMap<String, serde_json::Value>>,
+    note: String,
+}
+
+impl<'a> Timings<'a> {
+    fn of(view: &RunView, a: &'a Artifact) -> Timings<'a> {
+        let note = match &a.measurements {
+            None => " No timings were recorded for this entry.".to_string(),
+            Some(m) if m.run_id != view.outcome.record.run_id => {
+                format!(
+                    " Wall times as measured by run {} (served from the cache since).",
+                    m.run_id
+                )
+            }
+            Some(_) => String::new(),
+        };
+        Timings {
+            values: a.measurements.as_ref().map(|m| &m.values),
+            note,
+        }
+    }
+
+    /// The array `name`, one wall time per row (zeros when absent: no point is drawn).
+    fn series(&self, name: &str, rows: usize) -> Vec<f64> {
+        self.values
+            .and_then(|v| measure::series(v, name))
+            .filter(|s| s.len() == rows)
+            .unwrap_or_else(|| vec![0.0; rows])
+    }
+}
+
 /// The accuracy panels of the steps this run has.
 pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
     let mut out = Vec::new();
     if let Some(a) = view.outcome.artifacts.get("kirchhoff_accuracy") {
-        let acc: TheoryAccuracy = serde_json::from_value(a.record.clone())
+        let mut acc: TheoryAccuracy = serde_json::from_value(a.record.clone())
             .map_err(|e| Error::failed(format!("kirchhoff_accuracy record: {e}")))?;
-        out.extend(theory_panels(view, &acc)?);
+        let t = Timings::of(view, a);
+        let mol = t.series(measure::MOL_WALL_TIMES, acc.method_of_lines.len());
+        acc.method_of_lines
+            .iter_mut()
+            .zip(mol)
+            .for_each(|(r, w)| r.wall_time_s = w);
+        let roots = t.series(measure::ROOT_WALL_TIMES, acc.root_finder.len());
+        acc.root_finder
+            .iter_mut()
+            .zip(roots)
+            .for_each(|(r, w)| r.wall_time_s = w);
+        let series = t.series(measure::SERIES_WALL_TIMES, acc.series.len());
+        acc.series
+            .iter_mut()
+            .zip(series)
+            .for_each(|(r, w)| r.wall_time_s = w);
+        out.extend(theory_panels(view, &acc, &t.note)?);
     }
     if let Some(a) = view.outcome.artifacts.get("profile_fit_accuracy") {
-        let t: ProfileAccuracy = serde_json::from_value(a.record.clone())
+        let mut acc: ProfileAccuracy = serde_json::from_value(a.record.clone())
             .map_err(|e| Error::failed(format!("profile_fit_accuracy record: {e}")))?;
-        out.extend(profile_fit_panel(view, &t)?);
+        let t = Timings::of(view, a);
+        let build = t.series(measure::LIBRARY_BUILD_TIMES, acc.rows.len());
+        let fit = t.series(measure::FIT_TIMES, acc.rows.len());
+        for ((r, b), f) in acc.rows.iter_mut().zip(build).zip(fit) {
+            (r.library_build_s, r.fit_s) = (b, f);
+        }
+        out.extend(profile_fit_panel(view, &acc, &t.note)?);
     }
     if let Some(a) = view.outcome.artifacts.get("bead_chain_accuracy") {
-        let t: AccuracyTable = serde_json::from_value(a.record.clone())
+        let mut acc: AccuracyTable = serde_json::from_value(a.record.clone())
             .map_err(|e| Error::failed(format!("bead_chain_accuracy record: {e}")))?;
-        out.extend(bead_chain_panel(view, &t)?);
+        let t = Timings::of(view, a);
+        let walls = t.series(measure::ROW_WALL_TIMES, acc.rows.len());
+        acc.rows
+            .iter_mut()
+            .zip(walls)
+            .for_each(|(r, w)| r.timing.wall_time_s = w);
+        out.extend(bead_chain_panel(view, &acc, &t.note)?);
     }
     Ok(out)
 }
 
 /// Method of lines (over n and tolerance), the Γc root finder and the hypergeometric series.
-fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
+fn theory_panels(view: &RunView, acc: &TheoryAccuracy, timing_note: &str) -> Result<Vec<Panel>> {
     let mut out = Vec::new();
     let d = &acc.default_options;
     let mut gammas: Vec<f64> = acc.method_of_lines.iter().map(|r| r.gamma).collect();
@@ -129,7 +194,7 @@ fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
         format!(
             "Maximum error of the tangent angle φ(s) at a head angle of 90° against a \
              reference run (n = 256, rtol = 10⁻⁶), vs wall time, varying the number of \
-             segments n and the ROS2 tolerance; ringed: the default n = {}, rtol = {}.",
+             segments n and the ROS2 tolerance; ringed: the default n = {}, rtol = {}.{timing_note}",
             d.n, d.rtol
         ),
         "Profile error max|Δφ| (rad)",
@@ -154,10 +219,11 @@ fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
         "acc-roots",
         "kirchhoff_accuracy",
         "Critical activity Γc",
-        "Relative error of Γc against the converged root vs wall time, for root-finder \
+        format!(
+            "Relative error of Γc against the converged root vs wall time, for root-finder \
          tolerances 10⁻³ … 10⁻¹⁵; ringed: the default tolerance 10⁻¹⁵. Errors of 0 are \
-         drawn at 10⁻¹⁶."
-            .into(),
+         drawn at 10⁻¹⁶.{timing_note}"
+        ),
         "Relative error of Γc",
         roots.into_iter().collect(),
     )?);
@@ -181,10 +247,11 @@ fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
         "acc-series",
         "kirchhoff_accuracy",
         "Hypergeometric series ₀F₁(; 4/3; z)",
-        "Relative error of the truncated series against the fully converged sum vs wall \
+        format!(
+            "Relative error of the truncated series against the fully converged sum vs wall \
          time, for 5 … 60 terms; ringed: summation to convergence (the default). Errors of \
-         0 are drawn at 10⁻¹⁶."
-            .into(),
+         0 are drawn at 10⁻¹⁶.{timing_note}"
+        ),
         "Relative error",
         curves,
     )?);
@@ -192,7 +259,11 @@ fn theory_panels(view: &RunView, acc: &TheoryAccuracy) -> Result<Vec<Panel>> {
 }
 
 /// Profile-fit error against the synthetic truth over library density and bootstrap count.
-fn profile_fit_panel(view: &RunView, t: &ProfileAccuracy) -> Result<Option<Panel>> {
+fn profile_fit_panel(
+    view: &RunView,
+    t: &ProfileAccuracy,
+    timing_note: &str,
+) -> Result<Option<Panel>> {
     let pts = |err: fn(&crate::profile_fit::accuracy::AccuracyRow) -> Option<f64>| {
         t.rows
             .iter()
@@ -234,7 +305,7 @@ fn profile_fit_panel(view: &RunView, t: &ProfileAccuracy) -> Result<Option<Panel
         format!(
             "Median relative error of the fitted Γ and t₀ against the truth of {} simulated \
              events vs wall time (library build + fits), over library density and bootstrap \
-             count (Γ values × snapshots / refits: {}); ringed: the workflow's {}×{}/{}.",
+             count (Γ values × snapshots / refits: {}); ringed: the workflow's {}×{}/{}.{timing_note}",
             t.setup.n_events,
             cases.join(", "),
             t.default_case.gamma_count,
@@ -247,7 +318,7 @@ fn profile_fit_panel(view: &RunView, t: &ProfileAccuracy) -> Result<Option<Panel
 }
 
 /// The bead chain's threshold over time-step margin, bond stiffness and resolution.
-fn bead_chain_panel(view: &RunView, t: &AccuracyTable) -> Result<Option<Panel>> {
+fn bead_chain_panel(view: &RunView, t: &AccuracyTable, timing_note: &str) -> Result<Option<Panel>> {
     let mut curves = Vec::new();
     for (i, (integrator, label)) in [
         (
@@ -277,7 +348,7 @@ fn bead_chain_panel(view: &RunView, t: &AccuracyTable) -> Result<Option<Panel>> 
              L = {:.1}·Lc at Lc = {}σ, {} Lc/v₀) against a reference run (implicit, \
              tolerance {:.0e}σ) vs wall time: explicit Euler–Maruyama over its time step \
              (margins of the stability bound {:.2e}), implicit ROS2 over its tolerance; \
-             ringed: each integrator's default.",
+             ringed: each integrator's default.{timing_note}",
             t.beads,
             (t.beads - 1) as f64 / 2.0 / t.model.lc_sigma,
             t.model.lc_sigma,

@@ -2,6 +2,7 @@
 //! table, accuracy-versus-time curves and the run summary.
 
 mod accuracy;
+mod code_version;
 pub mod html;
 mod numbers;
 pub mod paper_values;
@@ -53,11 +54,17 @@ pub fn render(view: &RunView) -> Result<String> {
                 .into(),
         source,
         run_date: run_date(view.outcome.record.started_unix_s),
-        code_version: match git_commit(view.data_dir) {
-            Some(c) => format!("buckle {} (git {c})", env!("CARGO_PKG_VERSION")),
-            None => format!("buckle {}", env!("CARGO_PKG_VERSION")),
-        },
+        code_version: code_version::describe(view.data_dir.parent()),
+        source_fingerprint: format!("blake3:{}", view.outcome.record.source_fingerprint),
         dataset_hash: format!("blake3:{}", blake3::hash(joined.as_bytes()).to_hex()),
+        overrides: view
+            .outcome
+            .record
+            .overrides
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect(),
+        elapsed_s: view.outcome.record.wall_s,
     };
     let run_summary = view
         .outcome
@@ -124,39 +131,9 @@ pub fn render(view: &RunView) -> Result<String> {
     render_report(&input).map_err(|e| Error::failed(format!("report: {e}")))
 }
 
-/// The commit checked out in the project (the folder holding `data/`), read from `.git` without
-/// running git: HEAD, then the ref it names, loose or packed. `None` outside a repository.
-fn git_commit(data_dir: &std::path::Path) -> Option<String> {
-    let root = data_dir.parent()?;
-    let git = root.join(".git");
-    let head = std::fs::read_to_string(git.join("HEAD")).ok()?;
-    let head = head.trim();
-    let hash = match head.strip_prefix("ref: ") {
-        None => head.to_string(),
-        Some(r) => match std::fs::read_to_string(git.join(r)) {
-            Ok(h) => h.trim().to_string(),
-            Err(_) => std::fs::read_to_string(git.join("packed-refs"))
-                .ok()?
-                .lines()
-                .find_map(|l| l.strip_suffix(r).map(|h| h.trim().to_string()))?,
-        },
-    };
-    (hash.len() >= 12 && hash.chars().all(|c| c.is_ascii_hexdigit()))
-        .then(|| hash[..12].to_string())
-}
-
-/// `YYYY-MM-DD` (UTC) of a Unix time, by the civil-from-days algorithm (H. Hinnant), to keep
-/// a date library out of the build for one line of the report.
+/// `YYYY-MM-DD` (UTC) of a Unix time.
 fn run_date(unix_s: u64) -> String {
-    let z = (unix_s / 86_400) as i64 + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    let (y, m, d) = crate::workflow::record::civil_from_days((unix_s / 86_400) as i64);
     format!("{y:04}-{m:02}-{d:02}")
 }
 

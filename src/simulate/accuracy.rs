@@ -33,6 +33,9 @@ pub struct AccuracyRow {
     pub dt: f64,
     /// `max_t |angle − angle_ref|`, degrees.
     pub max_angle_error_deg: f64,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub timing: Timing,
 }
 

@@ -56,7 +56,7 @@ use super::scene::{
 use super::{SimulateError, run_scene};
 
 /// Wall time of one computation (a measurement, not a result).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
 pub struct Timing {
     pub wall_time_s: f64,
 }
@@ -254,6 +254,9 @@ pub struct CollisionRun {
     /// The explicit integrator's stability bound and the steps it would need (comparison).
     pub explicit_bound: f64,
     pub explicit_steps: f64,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub timing: Timing,
 }
 
@@ -328,6 +331,9 @@ pub struct ThresholdSweep {
     pub growth_zero_relative_difference: Option<f64>,
     /// Stability changes sign exactly once along the grid (stable below, unstable above).
     pub monotone: bool,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub timing: Timing,
 }
 

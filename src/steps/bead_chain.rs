@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::keys;
+use super::measure;
 use super::theory::CriticalActivity;
 use crate::error::{Error, Result};
 use crate::simulate::SimulateError;
@@ -110,7 +111,8 @@ impl StepKind for BeadChainRuns {
             .critical_gamma;
         let model = p.chain.apply(CollisionModel::paper_default(gc))?;
         let runs = paper_runs(&model, p.frames).map_err(failed)?;
-        Ok(StepOutput::new(runs))
+        let walls: Vec<f64> = runs.runs.iter().map(|r| r.timing.wall_time_s).collect();
+        Ok(StepOutput::new(runs).measure(measure::RUN_WALL_TIMES, walls))
     }
 }
 
@@ -156,6 +158,7 @@ impl StepKind for BeadChainSweep {
             ))
         })?;
         let mut out = StepOutput::new(sweep.clone())
+            .measure(measure::WALL_TIME, sweep.timing.wall_time_s)
             .result(keys::BEAD_CHAIN_ANALYTIC_LC, sweep.analytic_lc_sigma)
             .result(keys::BEAD_CHAIN_THRESHOLD_LC, threshold);
         if let Some(g) = sweep.growth_zero_lc_sigma {
@@ -211,6 +214,7 @@ impl StepKind for BeadChainAccuracy {
             ..AccuracyConfig::default()
         };
         let table = accuracy_table(&CollisionModel::sweep_default(gc), &config).map_err(failed)?;
-        Ok(StepOutput::new(table))
+        let walls: Vec<f64> = table.rows.iter().map(|r| r.timing.wall_time_s).collect();
+        Ok(StepOutput::new(table).measure(measure::ROW_WALL_TIMES, walls))
     }
 }

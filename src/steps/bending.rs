@@ -42,8 +42,7 @@ impl StepKind for BendingModuli {
 
     fn run(_: &BendingParams, ctx: &StepContext) -> Result<StepOutput<BendingOutput>> {
         let sp = ctx.species()?.to_string();
-        ctx.data_path(&format!("{sp}/{BENDING_FILE}"))?;
-        let rows = &data::species_data(ctx)?.bending;
+        let rows = data::bending(ctx, &sp)?;
         let k = ctx
             .input::<Calibration>("calibration")?
             .pipette_k_nN_per_um

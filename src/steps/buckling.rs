@@ -66,8 +66,7 @@ impl StepKind for BucklingLogistic {
 
     fn run(p: &BucklingParams, ctx: &StepContext) -> Result<StepOutput<BucklingOutput>> {
         let sp = ctx.species()?.to_string();
-        ctx.data_path(&format!("{sp}/{BUCKLING_FILE}"))?;
-        let rows = &data::species_data(ctx)?.buckling;
+        let rows = data::buckling(ctx, &sp)?;
         let mut rng = ctx.rng();
         let analysis =
             analyze_buckling(rows, p.bin_width_um, p.bootstrap, p.curve_points, &mut rng)
@@ -143,8 +142,7 @@ impl StepKind for VelocityLogistic {
 
     fn run(p: &VelocityParams, ctx: &StepContext) -> Result<StepOutput<VelocityOutput>> {
         let sp = ctx.species()?.to_string();
-        ctx.data_path(&format!("{sp}/{BUCKLING_FILE}"))?;
-        let rows = &data::species_data(ctx)?.buckling;
+        let rows = data::buckling(ctx, &sp)?;
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
             .critical_gamma;

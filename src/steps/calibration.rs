@@ -27,8 +27,7 @@ impl StepKind for Calibration {
     }
 
     fn run(_: &CalibrationParams, ctx: &StepContext) -> Result<StepOutput<PipetteCalibration>> {
-        ctx.data_path(CALIBRATION_FILE)?;
-        let rows = data::dataset(ctx)?.calibration.as_deref().ok_or_else(|| {
+        let rows = data::calibration(ctx)?.ok_or_else(|| {
             Error::input(format!(
                 "data/{CALIBRATION_FILE} is missing: the pipette constant needs it"
             ))

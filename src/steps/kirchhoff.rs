@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::errors::theory as failed;
 use super::keys;
+use super::measure;
 use super::theory::CriticalActivity;
 use crate::error::{Error, Result};
 use crate::theory::accuracy::{
@@ -299,12 +300,18 @@ impl StepKind for KirchhoffAccuracy {
         let z = -30.572_185_277_641_672 / 9.0;
         let series = series_accuracy_table(4.0 / 3.0, &[z, -30.0, -100.0], &[5, 10, 20, 40, 60])
             .map_err(failed)?;
+        let mol_walls: Vec<f64> = mol.iter().map(|r| r.wall_time_s).collect();
+        let root_walls: Vec<f64> = root_finder.iter().map(|r| r.wall_time_s).collect();
+        let series_walls: Vec<f64> = series.iter().map(|r| r.wall_time_s).collect();
         Ok(StepOutput::new(TheoryAccuracy {
             method_of_lines: mol,
             default_options: base,
             root_finder,
             series,
-        }))
+        })
+        .measure(measure::MOL_WALL_TIMES, mol_walls)
+        .measure(measure::ROOT_WALL_TIMES, root_walls)
+        .measure(measure::SERIES_WALL_TIMES, series_walls))
     }
 }
 
@@ -338,6 +345,7 @@ mod tests {
             results: Default::default(),
             tables: [(PROFILE_TABLE.to_string(), back)].into_iter().collect(),
             notes: vec![],
+            measurements: None,
         };
         let read = library_from_artifact("kirchhoff_sweep", &artifact).unwrap();
         assert_eq!(read, lib);

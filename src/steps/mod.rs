@@ -12,6 +12,7 @@ mod errors;
 pub mod forces;
 pub mod keys;
 pub mod kirchhoff;
+pub mod measure;
 pub mod profile_fits;
 pub mod theory;
 pub mod truth;
@@ -23,8 +24,6 @@ use std::sync::Arc;
 use crate::dataset::{Dataset, load_dataset};
 use crate::error::{Error, Result};
 use crate::workflow::Registry;
-
-pub use data::{dataset, species_data};
 
 /// Register every computing step kind of the paper.
 pub fn register(r: &mut Registry) {

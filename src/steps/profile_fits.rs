@@ -9,7 +9,8 @@ use super::bending::BendingModuli;
 use super::data;
 use super::keys::{self, ProfileFit};
 use super::kirchhoff;
-use crate::dataset::load::CONTOURS_FILE;
+use super::measure;
+use crate::dataset::load::{BUCKLING_FILE, CONTOURS_FILE};
 use crate::error::{Error, Result};
 use crate::profile_fit::accuracy::{AccuracyCase, AccuracyRow, AccuracySetup, accuracy_table};
 use crate::profile_fit::{
@@ -76,9 +77,9 @@ impl StepKind for ProfileFits {
         species
             .map(|s| {
                 vec![
-                    format!("{s}/{CONTOURS_FILE}"),
-                    format!("{s}/{CONTOURS_TRUTH_FILE}"),
-                    format!("{s}/buckling.csv"),
+                    data::species_file(s, CONTOURS_FILE),
+                    data::species_file(s, CONTOURS_TRUTH_FILE),
+                    data::species_file(s, BUCKLING_FILE),
                 ]
             })
             .unwrap_or_default()
@@ -91,8 +92,7 @@ impl StepKind for ProfileFits {
             .bending
             .bending_modulus_Jm
             .median;
-        let species = data::species_data(ctx)?;
-        let Some(rows) = &species.contours else {
+        let Some(rows) = data::contours(ctx, &sp)? else {
             let out = ProfileFitsOutput {
                 species: sp.clone(),
                 bending_modulus_Jm: b,
@@ -107,12 +107,12 @@ impl StepKind for ProfileFits {
                     "{sp} has no contours.csv: profile fits (figure 4) skipped"
                 )));
         };
-        ctx.data_path(&format!("{sp}/{CONTOURS_FILE}"))?;
+        let buckling = data::buckling(ctx, &sp)?;
         let library = kirchhoff::library(ctx)?;
         let model = ProfileModel::new(&library).map_err(|e| Error::failed(e.to_string()))?;
         let grouped =
             group_events(rows).map_err(|e| Error::input(format!("{sp}/{CONTOURS_FILE}: {e}")))?;
-        let event_of = |id: &str| species.buckling.iter().find(|r| r.event == id);
+        let event_of = |id: &str| buckling.iter().find(|r| r.event == id);
         let mut inputs = Vec::new();
         let mut refused = Vec::new();
         for c in grouped {
@@ -196,12 +196,12 @@ fn recovery(
     fits: &[FittedEvent],
     b_median: f64,
 ) -> Result<Option<Recovery>> {
-    let path = ctx.data_path(&format!("{sp}/{CONTOURS_TRUTH_FILE}"))?;
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    let rel = data::species_file(sp, CONTOURS_TRUTH_FILE);
+    let Some(text) = data::file_text(ctx, &rel)? else {
         return Ok(None);
     };
-    let truths: Vec<ContourEventTruth> = serde_json::from_str(&text)
-        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+    let truths: Vec<ContourEventTruth> =
+        serde_json::from_str(&text).map_err(|e| Error::input(format!("data/{rel}: {e}")))?;
     let mut within = 0usize;
     let mut gamma_err = Vec::new();
     let mut force_err = Vec::new();
@@ -285,10 +285,14 @@ impl StepKind for ProfileFitAccuracy {
             snapshots: 64,
             bootstrap_replicates: 20,
         };
+        let build: Vec<f64> = rows.iter().map(|r| r.library_build_s).collect();
+        let fit: Vec<f64> = rows.iter().map(|r| r.fit_s).collect();
         Ok(StepOutput::new(ProfileAccuracy {
             setup,
             rows,
             default_case,
-        }))
+        })
+        .measure(measure::LIBRARY_BUILD_TIMES, build)
+        .measure(measure::FIT_TIMES, fit))
     }
 }

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::data;
-use crate::dataset::manifest::SourceKind;
+use crate::dataset::manifest::{MANIFEST_FILE, SourceKind};
 use crate::error::{Error, Result};
 use crate::synth::SyntheticTruth;
 use crate::synth::TRUTH_FILE;
@@ -23,21 +23,20 @@ impl StepKind for Truth {
     const VERSION: u32 = 1;
 
     fn reads(_: &TruthParams, _: Option<&str>) -> Vec<String> {
-        vec![TRUTH_FILE.to_string(), "manifest.yaml".to_string()]
+        vec![TRUTH_FILE.to_string(), MANIFEST_FILE.to_string()]
     }
 
     fn run(_: &TruthParams, ctx: &StepContext) -> Result<StepOutput<Option<SyntheticTruth>>> {
-        let synthetic = data::dataset(ctx)?.manifest.source.kind == SourceKind::Synthetic;
+        let synthetic = data::manifest(ctx)?.source.kind == SourceKind::Synthetic;
         if !synthetic {
             return Ok(
                 StepOutput::new(None).note("real dataset: no synthetic truth to compare with")
             );
         }
-        let path = ctx.data_path(TRUTH_FILE)?;
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+        let text = data::file_text(ctx, TRUTH_FILE)?
+            .ok_or_else(|| Error::input(format!("data/{TRUTH_FILE} is missing")))?;
         let truth: SyntheticTruth = serde_json::from_str(&text)
-            .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
+            .map_err(|e| Error::input(format!("data/{TRUTH_FILE}: {e}")))?;
         Ok(StepOutput::new(Some(truth)))
     }
 }

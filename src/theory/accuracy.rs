@@ -16,6 +16,9 @@ pub struct MolAccuracyRow {
     pub gamma: f64,
     pub n: usize,
     pub rtol: f64,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub wall_time_s: f64,
     pub accepted_steps: usize,
     pub rhs_evaluations: usize,
@@ -117,6 +120,9 @@ pub struct RootAccuracyRow {
     pub iterations: u64,
     pub critical_gamma: f64,
     pub rel_error: f64,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 
@@ -146,6 +152,9 @@ pub struct SeriesAccuracyRow {
     pub terms: usize,
     pub value: f64,
     pub rel_error: f64,
+    /// A measurement, not a result: never serialised into the cached record (the step
+    /// reports it through the run record's measurements).
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 

@@ -18,6 +18,18 @@ pub struct Artifact {
     pub results: BTreeMap<String, Value>,
     pub tables: BTreeMap<String, Table>,
     pub notes: Vec<String>,
+    /// What the computation measured about itself (wall times of an accuracy study): not part
+    /// of the cached entry, whose bytes depend only on the inputs, but kept beside it with the
+    /// run that measured them.
+    pub measurements: Option<Measurements>,
+}
+
+/// Measurements of one computation and the run that made them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurements {
+    /// The run (`.buckle/runs/<run_id>.json`) that computed the entry.
+    pub run_id: String,
+    pub values: BTreeMap<String, Value>,
 }
 
 /// The JSON part of an artifact, as written to `record.json`.

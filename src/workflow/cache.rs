@@ -6,6 +6,7 @@
 //! entries/<key>/<table>.parquet   its tables
 //! entries/<key>/MANIFEST.json     BLAKE3 of every file above; written last
 //! state/<instance>.json           key parts of the instance's latest entry (for `plan`)
+//! measurements/<key>.json         what computing the entry measured (timings), and in which run
 //! tmp/                            entries being written
 //! LOCK                            held by the running `buckle`
 //! ```
@@ -22,7 +23,7 @@ use std::path::{Path, PathBuf};
 use polars::prelude::{ParquetReader, ParquetWriter, SerReader};
 use serde::{Deserialize, Serialize};
 
-use super::artifact::{Artifact, RecordFile};
+use super::artifact::{Artifact, Measurements, RecordFile};
 use super::key::{KeyParts, hash_hex};
 use crate::error::{Error, Result};
 
@@ -73,7 +74,7 @@ fn escape_instance(instance: &str) -> String {
 impl Cache {
     pub fn open(root: impl Into<PathBuf>) -> Result<Cache> {
         let root = root.into();
-        for sub in ["entries", "state", "tmp"] {
+        for sub in ["entries", "state", "tmp", "measurements"] {
             fs::create_dir_all(root.join(sub)).map_err(|e| {
                 Error::failed(format!("cannot create cache {}: {e}", root.display()))
             })?;
@@ -162,7 +163,19 @@ impl Cache {
             results: record.results,
             tables,
             notes: record.notes,
+            measurements: self.measurements(key),
         })
+    }
+
+    fn measurements_path(&self, key: &str) -> PathBuf {
+        self.root.join("measurements").join(format!("{key}.json"))
+    }
+
+    /// The measurements kept beside entry `key`, if any (unreadable ones count as none: they
+    /// are timings, never results).
+    pub fn measurements(&self, key: &str) -> Option<Measurements> {
+        let bytes = fs::read(self.measurements_path(key)).ok()?;
+        serde_json::from_slice(&bytes).ok()
     }
 
     /// Move a bad entry out of the way so it is never served again.
@@ -221,6 +234,10 @@ impl Cache {
         }
         fs::rename(staging.keep(), &dest)?;
         sync_dir(&self.root.join("entries"));
+        if let Some(m) = &artifact.measurements {
+            let bytes = serde_json::to_vec_pretty(m).map_err(|e| Error::failed(e.to_string()))?;
+            atomic_write(&self.measurements_path(key), &bytes)?;
+        }
         Ok(())
     }
 

@@ -1,11 +1,14 @@
 //! What a running step may see: its parameters' instance, its inputs, its seed, its data.
 //!
 //! Access is narrow on purpose: a step reads only the data files it declared (they are in its
-//! cache key) and only the upstream artifacts it `needs`.
+//! cache key) and only the upstream artifacts it `needs`. Every data access goes through
+//! [`StepContext::touch`] (directly, or through the app's typed accessors built on it), which
+//! refuses an undeclared file and records what was read, for the run record.
 
 use std::any::Any;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -18,8 +21,11 @@ pub struct StepContext {
     pub instance: String,
     pub species: Option<String>,
     pub seed: [u8; 32],
-    pub data_dir: PathBuf,
+    /// Reached only through [`StepContext::data_path`], which checks the declaration.
+    data_dir: PathBuf,
     pub(crate) reads: Vec<String>,
+    /// The declared files the step actually read.
+    touched: Mutex<BTreeSet<String>>,
     /// In the order of `needs` (fan-ins in manifest species order).
     pub(crate) inputs: Vec<(String, Arc<Artifact>)>,
     pub(crate) env: Arc<dyn Any + Send + Sync>,
@@ -38,9 +44,55 @@ impl StepContext {
             seed: super::seed::step_seed(0, instance),
             data_dir: PathBuf::from("data"),
             reads: vec![],
+            touched: Mutex::new(BTreeSet::new()),
             inputs: Vec::new(),
             env,
         }
+    }
+
+    /// The context the scheduler gives one instance.
+    pub(crate) fn new(
+        instance: String,
+        species: Option<String>,
+        seed: [u8; 32],
+        data_dir: PathBuf,
+        reads: Vec<String>,
+        inputs: Vec<(String, Arc<Artifact>)>,
+        env: Arc<dyn Any + Send + Sync>,
+    ) -> Self {
+        StepContext {
+            instance,
+            species,
+            seed,
+            data_dir,
+            reads,
+            touched: Mutex::new(BTreeSet::new()),
+            inputs,
+            env,
+        }
+    }
+
+    /// Declare-and-use in one call: refuses `rel` unless the kind's `reads` named it (so it is
+    /// in the cache key), and records it as read.
+    pub fn touch(&self, rel: &str) -> Result<()> {
+        if !self.reads.iter().any(|r| r == rel) {
+            return Err(Error::failed(format!(
+                "{} reads {rel} without declaring it (its cache key would miss the file)",
+                self.instance
+            )));
+        }
+        if let Ok(mut t) = self.touched.lock() {
+            t.insert(rel.to_string());
+        }
+        Ok(())
+    }
+
+    /// The declared files this step has read so far.
+    pub fn touched(&self) -> Vec<String> {
+        self.touched
+            .lock()
+            .map(|t| t.iter().cloned().collect())
+            .unwrap_or_default()
     }
 
     /// This step's reproducible random stream (ChaCha8 seeded from workflow seed and id).
@@ -62,14 +114,9 @@ impl StepContext {
         })
     }
 
-    /// Path of a data file this step declared in `reads`.
+    /// Path of a data file this step declared in `reads` (recorded as read).
     pub fn data_path(&self, rel: &str) -> Result<PathBuf> {
-        if !self.reads.iter().any(|r| r == rel) {
-            return Err(Error::failed(format!(
-                "{} reads {rel} without declaring it (its cache key would miss the file)",
-                self.instance
-            )));
-        }
+        self.touch(rel)?;
         Ok(self.data_dir.join(rel))
     }
 
@@ -105,10 +152,5 @@ impl StepContext {
                 self.instance
             ))
         })
-    }
-
-    /// Path-free root for a step's scratch use; steps should not write files themselves.
-    pub fn data_dir(&self) -> &Path {
-        &self.data_dir
     }
 }

@@ -3,11 +3,11 @@
 //! [`super::run`], so the executors depend on this module and not the other way round.
 
 use std::any::Any;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use super::cache::Cache;
+use super::cache::{Cache, CacheLock};
 use super::graph::Graph;
 use super::kind::{self, Registry};
 use super::plan::{self, PlanRow};
@@ -24,6 +24,12 @@ pub struct Engine {
     /// What steps may read beyond their inputs (the validated dataset), by downcast.
     pub env: Arc<dyn Any + Send + Sync>,
     forced: BTreeSet<usize>,
+    /// `--set` overrides as applied, `STEP.PARAM` → value: inputs, so they are recorded in
+    /// the run record, the report and results.json (`provenance.overrides`).
+    pub overrides: BTreeMap<String, serde_json::Value>,
+    /// The cache lock, when the caller took it before binding (so the data were read under
+    /// it); otherwise each run takes it for itself.
+    lock: Option<CacheLock>,
 }
 
 impl Engine {
@@ -46,7 +52,20 @@ impl Engine {
             data_dir,
             env,
             forced: BTreeSet::new(),
+            overrides: BTreeMap::new(),
+            lock: None,
         })
+    }
+
+    /// Keep `lock` for the engine's lifetime: runs then do not take it again.
+    pub fn holding(mut self, lock: Option<CacheLock>) -> Engine {
+        self.lock = lock;
+        self
+    }
+
+    /// Whether the engine already holds the cache lock.
+    pub fn holds_lock(&self) -> bool {
+        self.lock.is_some()
     }
 
     /// Apply `--set STEP.PARAM=VALUE` (VALUE is read as YAML: `3`, `0.5`, `true`, `[1, 2]`).
@@ -85,6 +104,13 @@ impl Engine {
         step.params = kind
             .check_params(&params)
             .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
+        // The value as the kind reads it (after its own canonicalisation).
+        let applied = path
+            .split('.')
+            .try_fold(&step.params, |v, k| v.get(k))
+            .cloned()
+            .unwrap_or(serde_json::Value::Null);
+        self.overrides.insert(lhs.to_string(), applied);
         Ok(())
     }
 

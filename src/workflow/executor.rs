@@ -28,5 +28,6 @@ pub trait Executor {
         to_run: &BTreeSet<usize>,
         available: BTreeMap<usize, Arc<Artifact>>,
         jobs: usize,
+        run_id: &str,
     ) -> Execution;
 }

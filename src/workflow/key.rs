@@ -1,8 +1,9 @@
 //! Cache keys: a BLAKE3 hash over everything a step's result depends on.
 //!
-//! Key = H(kind, kind version, canonical params, workflow seed, species, the keys of its
-//! inputs, the content hashes of the data files it reads). The parts are kept, too, so that
-//! `plan` can say *why* a step is stale.
+//! Key = H(kind, its manual version, canonical params, the instance's own seed, species, the
+//! fingerprints of the source modules the kind's code uses and the toolchain (see
+//! [`super::code`]), the keys of its inputs, the content hashes of the data files it reads).
+//! The parts are kept, too, so that `plan` can say *what* changed, with values.
 
 use std::collections::BTreeMap;
 
@@ -55,14 +56,61 @@ pub fn hash_hex(bytes: &[u8]) -> String {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct KeyParts {
     pub kind: String,
+    /// The kind's manual override (`StepKind::VERSION`), for changes the fingerprints miss.
     pub version: u32,
-    pub params_hash: String,
-    pub seed: u64,
+    /// Canonical parameters (kept whole, so `plan` can say which value changed).
+    pub params: Value,
+    /// The instance's own RNG seed (hex), derived from the workflow seed and the instance id:
+    /// two instances with equal inputs but different ids draw different numbers.
+    pub seed: String,
     pub species: Option<String>,
+    /// Source file → token-level fingerprint, for every module the kind's code uses.
+    pub code: BTreeMap<String, String>,
+    /// rustc version and `Cargo.lock` hash.
+    pub toolchain: String,
     /// input instance id → its key
     pub inputs: BTreeMap<String, String>,
     /// data file (relative) → content hash, or "absent"
     pub data: BTreeMap<String, String>,
+}
+
+/// Leaves of a JSON value as dotted paths (`{"a": {"b": 1}}` → `a.b = 1`).
+fn leaves(v: &Value, prefix: &str, out: &mut BTreeMap<String, String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(x, &p, out);
+            }
+        }
+        other => {
+            out.insert(prefix.to_string(), other.to_string());
+        }
+    }
+}
+
+/// `what: a, b` for the keys whose values differ (added and removed count as changed).
+fn changed<'a>(
+    now: &'a BTreeMap<String, String>,
+    old: &'a BTreeMap<String, String>,
+) -> Vec<&'a str> {
+    let mut out: Vec<&str> = now
+        .iter()
+        .filter(|(k, v)| old.get(*k) != Some(*v))
+        .map(|(k, _)| k.as_str())
+        .collect();
+    out.extend(
+        old.keys()
+            .filter(|k| !now.contains_key(*k))
+            .map(String::as_str),
+    );
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 impl KeyParts {
@@ -71,30 +119,50 @@ impl KeyParts {
         hash_hex(canonical_json(&v).as_bytes())
     }
 
-    /// Why `self` (now) differs from `old` (last run), in a few words.
+    /// Why `self` (now) differs from `old` (last run), naming what changed:
+    /// `params: bootstrap 200 → 100; code: src/stats/logistic.rs; input: bending/x`.
     pub fn diff_reason(&self, old: &KeyParts) -> String {
         let mut why = Vec::new();
-        if self.kind != old.kind || self.version != old.version {
-            why.push(format!(
-                "kind {} v{} (was {} v{})",
-                self.kind, self.version, old.kind, old.version
-            ));
+        if self.kind != old.kind {
+            why.push(format!("kind: {} → {}", old.kind, self.kind));
         }
-        if self.params_hash != old.params_hash {
-            why.push("params changed".to_string());
+        if self.version != old.version {
+            why.push(format!("version: {} → {}", old.version, self.version));
+        }
+        if self.params != old.params {
+            let (mut now, mut was) = (BTreeMap::new(), BTreeMap::new());
+            leaves(&self.params, "", &mut now);
+            leaves(&old.params, "", &mut was);
+            let absent = "(unset)".to_string();
+            let list: Vec<String> = changed(&now, &was)
+                .into_iter()
+                .map(|k| {
+                    format!(
+                        "{k} {} → {}",
+                        was.get(k).unwrap_or(&absent),
+                        now.get(k).unwrap_or(&absent)
+                    )
+                })
+                .collect();
+            why.push(format!("params: {}", list.join(", ")));
         }
         if self.seed != old.seed {
-            why.push("seed changed".to_string());
+            why.push("seed: changed (workflow seed or instance id)".to_string());
         }
-        for (f, h) in &self.data {
-            if old.data.get(f) != Some(h) {
-                why.push(format!("data {f} changed"));
-            }
+        let code = changed(&self.code, &old.code);
+        if !code.is_empty() {
+            why.push(format!("code: {}", code.join(", ")));
         }
-        for (i, k) in &self.inputs {
-            if old.inputs.get(i) != Some(k) {
-                why.push(format!("input {i} changed"));
-            }
+        if self.toolchain != old.toolchain {
+            why.push(format!("toolchain: {}", self.toolchain));
+        }
+        let data = changed(&self.data, &old.data);
+        if !data.is_empty() {
+            why.push(format!("data: {}", data.join(", ")));
+        }
+        let inputs = changed(&self.inputs, &old.inputs);
+        if !inputs.is_empty() {
+            why.push(format!("input: {}", inputs.join(", ")));
         }
         if why.is_empty() {
             why.push("dependencies changed".to_string());
@@ -122,9 +190,11 @@ mod tests {
         let base = KeyParts {
             kind: "k".into(),
             version: 1,
-            params_hash: "p".into(),
-            seed: 1,
+            params: json!({"bootstrap": 200, "bin_width_um": 20}),
+            seed: "s".into(),
             species: None,
+            code: BTreeMap::from([("src/a.rs".into(), "1".into())]),
+            toolchain: "rustc".into(),
             inputs: BTreeMap::new(),
             data: BTreeMap::new(),
         };
@@ -134,6 +204,17 @@ mod tests {
         let mut other = base.clone();
         other.data.insert("a.csv".into(), "h".into());
         assert_ne!(base.key(), other.key());
-        assert!(other.diff_reason(&base).contains("data a.csv changed"));
+        assert_eq!(other.diff_reason(&base), "data: a.csv");
+        let mut other = base.clone();
+        other.seed = "t".into();
+        assert_ne!(base.key(), other.key());
+        let mut other = base.clone();
+        other.params = json!({"bootstrap": 100, "bin_width_um": 20});
+        assert_ne!(base.key(), other.key());
+        assert_eq!(other.diff_reason(&base), "params: bootstrap 200 → 100");
+        let mut other = base.clone();
+        other.code.insert("src/a.rs".into(), "2".into());
+        other.inputs.insert("bending/x".into(), "k".into());
+        assert_eq!(other.diff_reason(&base), "code: src/a.rs; input: bending/x");
     }
 }

@@ -35,7 +35,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::artifact::{Artifact, Table};
+use super::artifact::{Artifact, Measurements, Table};
+use super::code;
 use super::context::StepContext;
 use crate::error::{Error, Result};
 
@@ -48,6 +49,9 @@ pub struct StepOutput<T> {
     pub tables: BTreeMap<String, Table>,
     /// Remarks for the report (skipped species, warnings of a fit).
     pub notes: Vec<String>,
+    /// Measurements of the computation itself (wall times): kept out of the cached entry so
+    /// equal inputs give byte-identical entries; they go to the run record instead.
+    pub measurements: BTreeMap<String, Value>,
 }
 
 impl<T> StepOutput<T> {
@@ -57,12 +61,19 @@ impl<T> StepOutput<T> {
             results: BTreeMap::new(),
             tables: BTreeMap::new(),
             notes: vec![],
+            measurements: BTreeMap::new(),
         }
     }
     /// Add one `results.json` entry.
     pub fn result(mut self, key: impl Into<String>, value: impl Serialize) -> Self {
         let v = serde_json::to_value(value).unwrap_or(Value::Null);
         self.results.insert(key.into(), v);
+        self
+    }
+    /// Add one measurement (not cached with the result; see [`StepOutput::measurements`]).
+    pub fn measure(mut self, name: impl Into<String>, value: impl Serialize) -> Self {
+        let v = serde_json::to_value(value).unwrap_or(Value::Null);
+        self.measurements.insert(name.into(), v);
         self
     }
     pub fn note(mut self, note: impl Into<String>) -> Self {
@@ -83,7 +94,9 @@ pub trait StepKind: Send + Sync + 'static {
     type Output: Serialize + DeserializeOwned + Send + Sync + 'static;
     /// The name used as `kind:` in workflow.yaml.
     const NAME: &'static str;
-    /// Bump when the implementation changes its results: it is part of every cache key.
+    /// A manual override, part of every cache key. Keys already follow the code (the
+    /// fingerprints of the modules the kind uses, see `workflow::code`); bump this only for a
+    /// change those cannot see (a trait impl in a module nothing names, an external file).
     const VERSION: u32;
     /// Data files (relative to the data directory) that this step reads, for the cache key.
     /// `species` is the fan-out species, if any.
@@ -106,6 +119,9 @@ pub trait DynKind: Send + Sync {
     /// Validate params given as JSON (defaults, `--set` overrides); returns the canonical form.
     fn check_params(&self, params: &Value) -> std::result::Result<Value, String>;
     fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String>;
+    /// Source file → fingerprint of every library module the kind's code uses (its type's
+    /// modules and their transitive imports); empty for kinds defined outside this crate.
+    fn code(&self) -> BTreeMap<String, String>;
     fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact>;
 }
 
@@ -155,6 +171,9 @@ impl<K: StepKind> DynKind for Registered<K> {
             Err(_) => Vec::new(),
         }
     }
+    fn code(&self) -> BTreeMap<String, String> {
+        code::closure_files(&code::modules_of_type(std::any::type_name::<K>()))
+    }
     fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact> {
         let p = typed::<K>(params).map_err(|e| Error::input(format!("params: {e}")))?;
         let out = K::run(&p, ctx)?;
@@ -166,6 +185,11 @@ impl<K: StepKind> DynKind for Registered<K> {
             results: out.results,
             tables: out.tables,
             notes: out.notes,
+            // the run id is stamped by the scheduler
+            measurements: (!out.measurements.is_empty()).then(|| Measurements {
+                run_id: String::new(),
+                values: out.measurements,
+            }),
         })
     }
 }

@@ -12,6 +12,7 @@ pub mod artifact;
 pub mod cache;
 pub mod code;
 pub mod context;
+pub mod cputime;
 pub mod engine;
 pub mod executor;
 pub mod graph;
@@ -29,7 +30,7 @@ pub mod slurm;
 pub mod spec;
 
 pub use app::{App, RunView};
-pub use artifact::{Artifact, Table};
+pub use artifact::{Artifact, Measurements, Table};
 pub use cache::Cache;
 pub use context::StepContext;
 pub use engine::Engine;

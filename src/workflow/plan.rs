@@ -6,9 +6,11 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::cache::Cache;
+use super::code;
 use super::graph::Graph;
-use super::key::{KeyParts, canonical_json, hash_hex};
+use super::key::{KeyParts, hash_hex};
 use super::kind::Registry;
+use super::seed::step_seed;
 use super::spec::Spec;
 use crate::error::{Error, Result};
 
@@ -65,6 +67,7 @@ pub fn plan(
     forced: &BTreeSet<usize>,
 ) -> Result<Vec<PlanRow>> {
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
+    let mut code_of: BTreeMap<&str, BTreeMap<String, String>> = BTreeMap::new();
     let mut memo = BTreeMap::new();
     let mut rows = Vec::with_capacity(closure.len());
     for &i in closure {
@@ -92,12 +95,18 @@ pub fn plan(
                 )
             })
             .collect();
+        let code = code_of
+            .entry(step.kind.as_str())
+            .or_insert_with(|| kind.code())
+            .clone();
         let parts = KeyParts {
             kind: step.kind.clone(),
             version: kind.version(),
-            params_hash: hash_hex(canonical_json(&step.params).as_bytes()),
-            seed: spec.seed,
+            params: step.params.clone(),
+            seed: hash_hex(&step_seed(spec.seed, &inst.id)),
             species: inst.species.clone(),
+            code,
+            toolchain: code::toolchain().to_string(),
             inputs,
             data,
         };

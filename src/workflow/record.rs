@@ -1,7 +1,14 @@
 //! The run record: what each step did this run, how long it took, how much it held.
 //! Timings live here, never in results.json, so results stay byte-identical across runs.
 
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::cache::atomic_write;
+use crate::error::{Error, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -21,19 +28,145 @@ pub struct StepRecord {
     pub kind: String,
     pub outcome: Outcome,
     pub key: String,
+    /// The step's own wall time: it runs on a thread pool of its own, so parallel work inside
+    /// it is not interleaved with other steps' work (no stealing across steps).
     pub wall_s: f64,
+    /// CPU time of the threads of that pool.
+    #[serde(default)]
+    pub cpu_s: f64,
     /// Peak heap held by the step's own thread (a lower bound when the step is parallel inside).
     pub peak_bytes: u64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// The declared data files the step read (through `StepContext::touch`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub touched: Vec<String>,
+    /// What the step measured about itself (accuracy studies' timings), for computed steps.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub measurements: BTreeMap<String, Value>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
+    /// `YYYYMMDDTHHMMSSZ-<pid>`: the file name under `.buckle/runs/`.
+    #[serde(default)]
+    pub run_id: String,
     pub started_unix_s: u64,
     pub jobs: usize,
     pub wall_s: f64,
     pub steps: Vec<StepRecord>,
     /// Cache entries that failed verification and were recomputed.
     pub corrupt_entries: Vec<String>,
+    /// `--set` overrides of the run, `STEP.PARAM` → value.
+    #[serde(default)]
+    pub overrides: BTreeMap<String, Value>,
+    /// The library's source fingerprint (`workflow::code`).
+    #[serde(default)]
+    pub source_fingerprint: String,
+}
+
+/// How many runs `.buckle/runs/` keeps.
+pub const KEEP_RUNS: usize = 50;
+
+/// Save `record` as `<dir>/<run_id>.json` and `<dir>/last.json`, then remove all but the
+/// newest `keep` run files (ids sort chronologically).
+pub fn save_run(dir: &Path, record: &RunRecord, keep: usize) -> Result<()> {
+    let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
+    atomic_write(&dir.join(format!("{}.json", record.run_id)), &bytes)?;
+    atomic_write(&dir.join("last.json"), &bytes)?;
+    let mut runs = run_files(dir);
+    if runs.len() > keep {
+        let excess = runs.len() - keep;
+        for old in runs.drain(..excess) {
+            let _ = std::fs::remove_file(old);
+        }
+    }
+    Ok(())
+}
+
+/// The run files of `dir`, oldest first (not `last.json`).
+pub fn run_files(dir: &Path) -> Vec<PathBuf> {
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|p| {
+                    p.extension().is_some_and(|x| x == "json")
+                        && p.file_stem().is_some_and(|s| s != "last")
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    runs.sort();
+    runs
+}
+
+/// A run id from a Unix time and the process id; ids sort chronologically.
+pub fn run_id(unix_s: u64, pid: u32) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let secs = unix_s % 86_400;
+    let (y, m, d) = civil_from_days(days);
+    format!(
+        "{y:04}{m:02}{d:02}T{:02}{:02}{:02}Z-{pid}",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+/// Gregorian date of a day count since 1970-01-01 (H. Hinnant's `civil_from_days`), to keep a
+/// date library out of the build for a file name and a report line.
+pub fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    (y, m, d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_history_keeps_the_newest_runs_and_last() {
+        let dir = tempfile::tempdir().unwrap();
+        for t in 0..5u64 {
+            let r = RunRecord {
+                run_id: run_id(1_000 + t, 1),
+                started_unix_s: 1_000 + t,
+                jobs: 1,
+                wall_s: 0.0,
+                steps: vec![],
+                corrupt_entries: vec![],
+                overrides: BTreeMap::new(),
+                source_fingerprint: String::new(),
+            };
+            save_run(dir.path(), &r, 3).unwrap();
+        }
+        let kept: Vec<String> = run_files(dir.path())
+            .iter()
+            .map(|p| p.file_stem().unwrap().to_string_lossy().to_string())
+            .collect();
+        assert_eq!(
+            kept,
+            vec![run_id(1_002, 1), run_id(1_003, 1), run_id(1_004, 1)]
+        );
+        let last: RunRecord =
+            serde_json::from_slice(&std::fs::read(dir.path().join("last.json")).unwrap()).unwrap();
+        assert_eq!(last.run_id, run_id(1_004, 1));
+    }
+
+    #[test]
+    fn run_ids_are_dated_and_sort_in_time() {
+        assert_eq!(run_id(0, 7), "19700101T000000Z-7");
+        assert_eq!(run_id(951_782_400 + 3_723, 1), "20000229T010203Z-1");
+        assert!(run_id(1_797_206_400, 99) < run_id(1_797_206_401, 1));
+        assert_eq!(civil_from_days(1_797_206_400 / 86_400), (2026, 12, 14));
+    }
 }

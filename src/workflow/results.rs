@@ -79,3 +79,21 @@ pub fn flatten(v: &Value) -> BTreeMap<String, Value> {
     walk("", v, &mut out);
     out
 }
+
+/// Add the run's inputs that are not data: `provenance.overrides` (every `--set`, with its
+/// value; `{}` when none). A step may not write `provenance.*` itself.
+pub fn with_provenance(mut results: Value, overrides: &BTreeMap<String, Value>) -> Result<Value> {
+    let Value::Object(root) = &mut results else {
+        return Err(Error::failed("results are not an object"));
+    };
+    if root.contains_key("provenance") {
+        return Err(Error::failed(
+            "result key 'provenance' is reserved for the run's overrides",
+        ));
+    }
+    let overrides: Map<String, Value> = overrides.clone().into_iter().collect();
+    let mut p = Map::new();
+    p.insert("overrides".into(), Value::Object(overrides));
+    root.insert("provenance".into(), Value::Object(p));
+    Ok(results)
+}

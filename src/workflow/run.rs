@@ -6,10 +6,11 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 use super::artifact::Artifact;
 use super::cache;
+use super::code;
 use super::engine::Engine;
 use super::executor::Executor;
 use super::plan::{PlanRow, State};
-use super::record::{Outcome, RunRecord, StepRecord};
+use super::record::{Outcome, RunRecord, StepRecord, run_id};
 use super::scheduler::Local;
 use crate::error::{Error, Result};
 
@@ -41,7 +42,11 @@ impl Engine {
             .duration_since(UNIX_EPOCH)
             .map(|d| d.as_secs())
             .unwrap_or(0);
-        let _lock = self.cache.lock()?;
+        let _lock = if self.holds_lock() {
+            None
+        } else {
+            Some(self.cache.lock()?)
+        };
         let rows = self.plan(targets)?;
         let mut available = BTreeMap::new();
         let mut to_run = BTreeSet::new();
@@ -62,8 +67,11 @@ impl Engine {
                         outcome: Outcome::Cached,
                         key: r.key.clone(),
                         wall_s: t.elapsed().as_secs_f64(),
+                        cpu_s: 0.0,
                         peak_bytes: 0,
                         error: None,
+                        touched: vec![],
+                        measurements: BTreeMap::new(),
                     });
                 }
                 Err(e) => {
@@ -81,7 +89,8 @@ impl Engine {
                 }
             }
         }
-        let exec = executor.execute(self, &rows, &to_run, available, jobs);
+        let run_id = run_id(started_unix_s, std::process::id());
+        let exec = executor.execute(self, &rows, &to_run, available, jobs, &run_id);
         records.extend(exec.records);
         records.sort_by(|a, b| a.id.cmp(&b.id));
         let artifacts = exec
@@ -90,11 +99,14 @@ impl Engine {
             .map(|(i, a)| (self.graph.instances[i].id.clone(), a))
             .collect();
         let record = RunRecord {
+            run_id,
             started_unix_s,
             jobs,
             wall_s: t0.elapsed().as_secs_f64(),
             steps: records,
             corrupt_entries,
+            overrides: self.overrides.clone(),
+            source_fingerprint: code::source_fingerprint().to_string(),
         };
         Ok(RunOutcome {
             rows,
@@ -105,8 +117,8 @@ impl Engine {
     }
 
     /// Run exactly one instance whose inputs are all cached: the body of a cluster job
-    /// (`buckle run-step`). Takes no lock: the coordinating run holds it.
-    pub fn run_step(&self, instance: &str, jobs: usize) -> Result<RunOutcome> {
+    /// (`buckle run-step`). Takes no lock: the coordinating run (`run_id`) holds it.
+    pub fn run_step(&self, instance: &str, jobs: usize, run_id: &str) -> Result<RunOutcome> {
         let &idx = self
             .graph
             .index
@@ -150,7 +162,7 @@ impl Engine {
         } else {
             BTreeSet::from([idx])
         };
-        let exec = Local.execute(self, &rows, &to_run, available, jobs);
+        let exec = Local.execute(self, &rows, &to_run, available, jobs, run_id);
         records.extend(exec.records);
         let artifacts = exec
             .artifacts
@@ -158,11 +170,14 @@ impl Engine {
             .map(|(i, a)| (self.graph.instances[i].id.clone(), a))
             .collect();
         let record = RunRecord {
+            run_id: run_id.to_string(),
             started_unix_s: 0,
             jobs,
             wall_s: t0.elapsed().as_secs_f64(),
             steps: records,
             corrupt_entries: vec![],
+            overrides: self.overrides.clone(),
+            source_fingerprint: code::source_fingerprint().to_string(),
         };
         Ok(RunOutcome {
             rows,

@@ -1,18 +1,21 @@
 //! The local executor: independent ready steps run in parallel on a rayon pool.
 //!
-//! The coordinator stays on the calling thread (`in_place_scope`), so even `--jobs 1` never
-//! blocks a pool worker waiting for a result. A failed step marks its descendants skipped;
-//! independent branches run to the end.
+//! The coordinator stays on the calling thread and starts at most `jobs` steps at once, each
+//! on a thread of its own with a rayon pool of its own, so one step's parallel work never runs
+//! inside another's wall time. A failed step marks its descendants skipped; independent
+//! branches run to the end.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
 use super::artifact::Artifact;
 use super::cache::Cache;
 use super::context::StepContext;
+use super::cputime;
 use super::engine::Engine;
 use super::executor::{Execution, Executor};
 use super::key::KeyParts;
@@ -28,7 +31,9 @@ struct Done {
     index: usize,
     result: Result<Artifact, Error>,
     wall_s: f64,
+    cpu_s: f64,
     peak_bytes: u64,
+    touched: Vec<String>,
 }
 
 /// This machine, `jobs` threads.
@@ -42,8 +47,9 @@ impl Executor for Local {
         to_run: &BTreeSet<usize>,
         available: BTreeMap<usize, Arc<Artifact>>,
         jobs: usize,
+        run_id: &str,
     ) -> Execution {
-        execute(engine, rows, to_run, available, jobs)
+        execute(engine, rows, to_run, available, jobs, run_id)
     }
 }
 
@@ -55,9 +61,12 @@ pub fn execute(
     to_run: &BTreeSet<usize>,
     available: BTreeMap<usize, Arc<Artifact>>,
     jobs: usize,
+    run_id: &str,
 ) -> Execution {
     let mut run = Coordinator {
         engine,
+        jobs: jobs.max(1),
+        run_id,
         row_of: rows.iter().map(|r| (r.index, r)).collect(),
         to_run,
         exec: Execution {
@@ -69,29 +78,23 @@ pub fn execute(
         blocked: BTreeSet::new(),
         progress: Progress::new(to_run.len()),
     };
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-    {
-        Ok(p) => p,
-        Err(e) => {
-            run.exec.errors.push(Error::failed(format!(
-                "cannot start {jobs} worker threads: {e}"
-            )));
-            return run.exec;
-        }
-    };
     let (tx, rx) = mpsc::channel::<Done>();
-    pool.in_place_scope(|scope| {
+    // Steps run on plain threads, at most `jobs` at once, each with a rayon pool of its own
+    // (`Job::compute`): a rayon worker waiting on another pool would steal unrelated steps'
+    // work meanwhile, and its step's wall time would include theirs.
+    std::thread::scope(|scope| {
         let mut running = 0usize;
         loop {
             for i in run.ready() {
+                if running >= run.jobs {
+                    break;
+                }
                 run.started.insert(i);
                 if let Some(job) = run.job(i) {
                     running += 1;
                     run.progress.start(&job.ctx.instance);
                     let tx = tx.clone();
-                    scope.spawn(move |_| {
+                    scope.spawn(move || {
                         let _ = tx.send(job.compute());
                     });
                 }
@@ -112,6 +115,9 @@ pub fn execute(
 /// The coordinator's state: what started, what is blocked by a failure, what was recorded.
 struct Coordinator<'a> {
     engine: &'a Engine,
+    /// Threads of each step's own pool.
+    jobs: usize,
+    run_id: &'a str,
     row_of: BTreeMap<usize, &'a PlanRow>,
     to_run: &'a BTreeSet<usize>,
     exec: Execution,
@@ -129,35 +135,69 @@ struct Job {
     cache: Cache,
     key: String,
     parts: Option<KeyParts>,
+    jobs: usize,
+    run_id: String,
 }
 
 impl Job {
-    /// Compute, catch a panic as a bug report, store the entry (and the key parts `plan` diffs
-    /// against next time).
+    /// Compute on a thread pool of the step's own (so its parallel work is not interleaved
+    /// with other steps' and its wall time is its own), catch a panic as a bug report, store
+    /// the entry (and the key parts `plan` diffs against next time).
     fn compute(self) -> Done {
         let t0 = Instant::now();
-        let base = memory::reset_peak();
-        let result = catch_unwind(AssertUnwindSafe(|| self.kind.run(&self.params, &self.ctx)))
-            .unwrap_or_else(|p| {
+        let cpu_ns = AtomicU64::new(0);
+        let mut peak_bytes = 0;
+        let pooled = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.jobs)
+            .build_scoped(
+                |thread| {
+                    let c0 = cputime::thread_cpu_s();
+                    thread.run();
+                    let used = (cputime::thread_cpu_s() - c0).max(0.0);
+                    cpu_ns.fetch_add((used * 1e9) as u64, Ordering::Relaxed);
+                },
+                |pool| {
+                    pool.install(|| {
+                        let base = memory::reset_peak();
+                        let r = catch_unwind(AssertUnwindSafe(|| {
+                            self.kind.run(&self.params, &self.ctx)
+                        }));
+                        peak_bytes = memory::peak_since(base);
+                        r
+                    })
+                },
+            );
+        let result = match pooled {
+            Err(e) => Err(Error::failed(format!(
+                "cannot start the step's threads: {e}"
+            ))),
+            Ok(Err(p)) => {
                 let msg = p
                     .downcast_ref::<String>()
                     .cloned()
                     .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_else(|| "unknown panic".into());
                 Err(Error::failed(format!("panicked (a bug): {msg}")))
-            })
-            .and_then(|a| {
-                self.cache.store(&self.key, &self.ctx.instance, &a)?;
-                if let Some(parts) = &self.parts {
-                    self.cache.set_pointer(&self.ctx.instance, parts)?;
-                }
-                Ok(a)
-            });
+            }
+            Ok(Ok(r)) => r,
+        }
+        .and_then(|mut a| {
+            if let Some(m) = &mut a.measurements {
+                m.run_id = self.run_id.clone();
+            }
+            self.cache.store(&self.key, &self.ctx.instance, &a)?;
+            if let Some(parts) = &self.parts {
+                self.cache.set_pointer(&self.ctx.instance, parts)?;
+            }
+            Ok(a)
+        });
         Done {
             index: self.index,
             result,
             wall_s: t0.elapsed().as_secs_f64(),
-            peak_bytes: memory::peak_since(base),
+            cpu_s: cpu_ns.load(Ordering::Relaxed) as f64 * 1e-9,
+            peak_bytes,
+            touched: self.ctx.touched(),
         }
     }
 }
@@ -184,14 +224,13 @@ impl Coordinator<'_> {
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
         let kind = self.engine.registry.get(&step.kind).cloned()?;
-        let ctx = StepContext {
-            instance: inst.id.clone(),
-            species: inst.species.clone(),
-            seed: step_seed(spec.seed, &inst.id),
-            data_dir: self.engine.data_dir.clone(),
-            reads: kind.reads(&step.params, inst.species.as_deref()),
-            inputs: inst
-                .needs
+        let ctx = StepContext::new(
+            inst.id.clone(),
+            inst.species.clone(),
+            step_seed(spec.seed, &inst.id),
+            self.engine.data_dir.clone(),
+            kind.reads(&step.params, inst.species.as_deref()),
+            inst.needs
                 .iter()
                 .map(|&n| {
                     (
@@ -200,8 +239,8 @@ impl Coordinator<'_> {
                     )
                 })
                 .collect(),
-            env: self.engine.env.clone(),
-        };
+            self.engine.env.clone(),
+        );
         let row = self.row_of.get(&i);
         Some(Job {
             index: i,
@@ -211,6 +250,8 @@ impl Coordinator<'_> {
             cache: self.engine.cache.clone(),
             key: row.map(|r| r.key.clone()).unwrap_or_default(),
             parts: row.map(|r| r.parts.clone()),
+            jobs: self.jobs,
+            run_id: self.run_id.to_string(),
         })
     }
 
@@ -219,8 +260,7 @@ impl Coordinator<'_> {
         &self,
         i: usize,
         outcome: Outcome,
-        wall_s: f64,
-        peak_bytes: u64,
+        done: Option<&Done>,
         error: Option<String>,
     ) -> StepRecord {
         let inst = &self.engine.graph.instances[i];
@@ -233,30 +273,38 @@ impl Coordinator<'_> {
                 .get(&i)
                 .map(|r| r.key.clone())
                 .unwrap_or_default(),
-            wall_s,
-            peak_bytes,
+            wall_s: done.map_or(0.0, |d| d.wall_s),
+            cpu_s: done.map_or(0.0, |d| d.cpu_s),
+            peak_bytes: done.map_or(0, |d| d.peak_bytes),
             error,
+            touched: done.map(|d| d.touched.clone()).unwrap_or_default(),
+            measurements: done
+                .and_then(|d| d.result.as_ref().ok())
+                .and_then(|a| a.measurements.as_ref())
+                .map(|m| m.values.clone())
+                .unwrap_or_default(),
         }
     }
 
     /// A finished job: keep its artifact, or record the failure and skip its descendants.
     fn settle(&mut self, done: Done) {
         let id = self.engine.graph.instances[done.index].id.clone();
-        match done.result {
-            Ok(a) => {
+        match &done.result {
+            Ok(_) => {
                 self.progress.finish(&id, done.wall_s);
-                let r = self.record(done.index, Outcome::Ran, done.wall_s, done.peak_bytes, None);
+                let r = self.record(done.index, Outcome::Ran, Some(&done), None);
                 self.exec.records.push(r);
-                self.exec.artifacts.insert(done.index, Arc::new(a));
+                if let Ok(a) = done.result {
+                    self.exec.artifacts.insert(done.index, Arc::new(a));
+                }
             }
             Err(e) => {
                 self.progress.fail(&id);
-                let e = e.context(format!("step {id}"));
+                let e = e.clone().context(format!("step {id}"));
                 let r = self.record(
                     done.index,
                     Outcome::Failed,
-                    done.wall_s,
-                    done.peak_bytes,
+                    Some(&done),
                     Some(e.message.clone()),
                 );
                 self.exec.records.push(r);
@@ -273,8 +321,7 @@ impl Coordinator<'_> {
                 let r = self.record(
                     d,
                     Outcome::Skipped,
-                    0.0,
-                    0,
+                    None,
                     Some(format!("not run: {failed_id} failed")),
                 );
                 self.exec.records.push(r);

@@ -25,7 +25,13 @@ pub struct ReportHeader {
     /// Given by the caller (the run record), so rendering itself stays deterministic.
     pub run_date: String,
     pub code_version: String,
+    /// BLAKE3 over the library's source modules (token level; `workflow::code`).
+    pub source_fingerprint: String,
     pub dataset_hash: String,
+    /// `--set` overrides of the run, as `STEP.PARAM = value`.
+    pub overrides: Vec<String>,
+    /// The run's elapsed wall time (not the sum of the steps', which overlap).
+    pub elapsed_s: f64,
 }
 
 /// What a panel was computed from.

@@ -199,7 +199,7 @@ pub fn render_report(input: &ReportInput) -> Result<String, ReportError> {
         .iter()
         .map(run_view)
         .collect::<Result<Vec<_>, _>>()?;
-    let total: f64 = input.run_summary.iter().map(|r| r.wall_time_s).sum();
+    let total = input.header.elapsed_s;
     let totals = Totals {
         panels: input.sections.iter().map(|s| s.panels.len()).sum(),
         fresh: input
@@ -272,7 +272,10 @@ mod tests {
                 },
                 run_date: "2026-12-14".into(),
                 code_version: "0.1.0 (abc123)".into(),
+                source_fingerprint: "blake3:0123".into(),
                 dataset_hash: "sha256:ffee".into(),
+                overrides: vec!["logistic.bootstrap = 137".into()],
+                elapsed_s: 1.5,
             },
             sections: vec![
                 Section {

@@ -70,6 +70,7 @@ impl Slurm {
         step: usize,
         instances: &[usize],
         deps: &[String],
+        run_id: &str,
     ) -> Result<Submission> {
         let spec = &engine.spec.steps[step];
         let ids: Vec<String> = instances
@@ -85,6 +86,8 @@ impl Slurm {
         ];
         cmd.extend(self.args.iter().map(|a| shell_quote(a)));
         cmd.extend(["--jobs".to_string(), spec.resources.cpus.to_string()]);
+        // measurements made by the job are stamped with the coordinating run
+        cmd.extend(["--run-id".to_string(), shell_quote(run_id)]);
         if array {
             cmd.push("--array-task".to_string());
         }
@@ -158,7 +161,12 @@ impl Slurm {
     /// Submit `to_run` grouped by step (a fan-out becomes one array), in dependency order, each
     /// job depending on the jobs of its inputs. On a failed submission, cancels what was
     /// submitted.
-    fn submit_all(&self, engine: &Engine, to_run: &BTreeSet<usize>) -> Result<Submitted> {
+    fn submit_all(
+        &self,
+        engine: &Engine,
+        to_run: &BTreeSet<usize>,
+        run_id: &str,
+    ) -> Result<Submitted> {
         let mut groups: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
         for &i in to_run {
             groups
@@ -190,7 +198,7 @@ impl Slurm {
                     .collect::<BTreeSet<_>>()
                     .into_iter()
                     .collect();
-                match self.submit(engine, step, &insts, &deps) {
+                match self.submit(engine, step, &insts, &deps, run_id) {
                     Ok(sub) => {
                         for &i in &insts {
                             done.job_of.insert(i, sub.job_id.clone());
@@ -295,27 +303,39 @@ fn settle(
     let state = commands::job_state(task).unwrap_or_else(|| "UNKNOWN".into());
     let key = key_of.get(&i).copied().unwrap_or("");
     let verified = engine.cache.load(key);
-    let record = |outcome, error| StepRecord {
+    let record = |outcome, error, measurements| StepRecord {
         id: inst.id.clone(),
         kind: engine.spec.steps[inst.step].kind.clone(),
         outcome,
         key: key.to_string(),
+        // as seen by the coordinator: queueing included
         wall_s,
+        cpu_s: 0.0,
         peak_bytes: 0,
         error,
+        touched: vec![],
+        measurements,
     };
     match (state.as_str(), verified) {
         ("COMPLETED", Ok(a)) => {
+            let m = a
+                .measurements
+                .as_ref()
+                .map(|m| m.values.clone())
+                .unwrap_or_default();
             exec.artifacts.insert(i, Arc::new(a));
-            exec.records.push(record(Outcome::Ran, None));
+            exec.records.push(record(Outcome::Ran, None, m));
         }
         ("COMPLETED", Err(_)) => {
             let e = Error::failed(format!(
                 "step {}: Slurm job {task} completed but left no verified cache entry",
                 inst.id
             ));
-            exec.records
-                .push(record(Outcome::Failed, Some(e.message.clone())));
+            exec.records.push(record(
+                Outcome::Failed,
+                Some(e.message.clone()),
+                BTreeMap::new(),
+            ));
             exec.errors.push(e);
         }
         (_, _) if state == "CANCELLED" && !exec.errors.is_empty() => {
@@ -323,6 +343,7 @@ fn settle(
             exec.records.push(record(
                 Outcome::Skipped,
                 Some("not run: an upstream job failed".into()),
+                BTreeMap::new(),
             ));
         }
         (state, _) => {
@@ -331,8 +352,11 @@ fn settle(
                 inst.id,
                 sub.stderr_tail(engine, k)
             ));
-            exec.records
-                .push(record(Outcome::Failed, Some(e.message.clone())));
+            exec.records.push(record(
+                Outcome::Failed,
+                Some(e.message.clone()),
+                BTreeMap::new(),
+            ));
             exec.errors.push(e);
         }
     }
@@ -346,6 +370,7 @@ impl Executor for Slurm {
         to_run: &BTreeSet<usize>,
         available: BTreeMap<usize, Arc<Artifact>>,
         _jobs: usize,
+        run_id: &str,
     ) -> Execution {
         let key_of: BTreeMap<usize, &str> =
             rows.iter().map(|r| (r.index, r.key.as_str())).collect();
@@ -354,7 +379,7 @@ impl Executor for Slurm {
             records: Vec::new(),
             errors: Vec::new(),
         };
-        match self.submit_all(engine, to_run) {
+        match self.submit_all(engine, to_run, run_id) {
             Ok(submitted) => self.poll(engine, &key_of, &submitted, &mut exec),
             Err(e) => exec.errors.push(e),
         }
