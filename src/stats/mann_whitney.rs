@@ -7,7 +7,7 @@
 //! n/(m+n)·P_{m,n−1}(u); otherwise the normal approximation with tie-corrected variance and a
 //! continuity correction (e.g. Hollander & Wolfe, *Nonparametric Statistical Methods*, §4.1).
 
-use super::{StatsError, ensure_finite, special::normal_sf};
+use super::{StatsError, ensure_finite, ranks::midranks, special::normal_sf};
 
 /// How the p-value was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -55,29 +55,6 @@ pub fn u_null_distribution(m: usize, n: usize) -> Vec<f64> {
         }
     }
     table.swap_remove(m)
-}
-
-/// Midranks (1-based) of the pooled sample, and Σ(t³ − t) over tie groups.
-fn midranks(pooled: &[f64]) -> (Vec<f64>, f64) {
-    let mut order: Vec<usize> = (0..pooled.len()).collect();
-    order.sort_by(|&i, &j| pooled[i].total_cmp(&pooled[j]));
-    let mut ranks = vec![0.0; pooled.len()];
-    let mut tie_sum = 0.0;
-    let mut k = 0;
-    while k < order.len() {
-        let mut l = k;
-        while l + 1 < order.len() && pooled[order[l + 1]] == pooled[order[k]] {
-            l += 1;
-        }
-        let r = (k + l) as f64 / 2.0 + 1.0;
-        for &idx in &order[k..=l] {
-            ranks[idx] = r;
-        }
-        let t = (l - k + 1) as f64;
-        tie_sum += t * t * t - t;
-        k = l + 1;
-    }
-    (ranks, tie_sum)
 }
 
 /// Two-sided Mann–Whitney U test of samples `a` and `b`.

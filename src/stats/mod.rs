@@ -1,13 +1,19 @@
 //! Generic statistics used by the paper's analysis steps: special functions, quantiles, linear
-//! least squares, rank and t tests, weighted logistic regression (argmin BFGS with an IRLS
-//! cross-check) and the cluster bootstrap. Nothing here knows about cyanobacteria; the
-//! `analysis` module maps the paper's quantities onto these tools.
+//! least squares, rank tests (Mann–Whitney, Kruskal–Wallis, Holm's adjustment), t tests,
+//! weighted logistic regression (argmin BFGS with an IRLS cross-check) and the cluster
+//! bootstrap. Nothing here knows about cyanobacteria; the `analysis` module maps the paper's
+//! quantities onto these tools.
 
 pub mod bootstrap;
+pub mod kruskal_wallis;
 pub mod linear_fit;
 pub mod logistic;
 pub mod mann_whitney;
+pub mod multiple_testing;
 pub mod quantile;
+#[cfg(test)]
+mod rank_tests_scipy;
+pub mod ranks;
 pub mod special;
 pub mod welch;
 
