@@ -1,5 +1,6 @@
 //! Steps `bending_moduli` (per species: B from three-point bending, figures 2a, 2b, S1b–d) and
-//! `bending_comparison` (the two-sample test the paper reports as p = 6.87e-3).
+//! `bending_comparison` (the two-sample test the paper reports as p = 6.87e-3; with more species
+//! also Kruskal–Wallis over all and every pair with Holm-adjusted p-values).
 
 use serde::{Deserialize, Serialize};
 
@@ -73,7 +74,8 @@ pub struct Comparison;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ComparisonParams {
-    /// The two species compared; default: the first two of the manifest.
+    /// The two species of the headline test; default: the first two of the manifest. Every
+    /// species enters the all-species tests whatever this says.
     #[serde(default)]
     pub species: Option<[String; 2]>,
 }
@@ -82,7 +84,8 @@ impl StepKind for Comparison {
     type Params = ComparisonParams;
     type Output = BendingComparison;
     const NAME: &'static str = "bending_comparison";
-    const VERSION: u32 = 1;
+    // 2: all-species tests (Kruskal–Wallis, Holm-adjusted pairs).
+    const VERSION: u32 = 2;
 
     fn run(p: &ComparisonParams, ctx: &StepContext) -> Result<StepOutput<BendingComparison>> {
         let all = ctx.inputs::<BendingModuli>("bending")?;
@@ -105,11 +108,46 @@ impl StepKind for Comparison {
                 ));
             }
         };
-        let c = compare_bending_moduli(&a.species, &a.bending, &b.species, &b.bending)
+        let every: Vec<(&str, &SpeciesBending)> =
+            all.iter().map(|(s, o)| (s.as_str(), &o.bending)).collect();
+        let c = compare_bending_moduli(&a.species, &a.bending, &b.species, &b.bending, &every)
             .map_err(errors::analysis)?;
-        Ok(StepOutput::new(c.clone())
-            .result("comparison.bending_modulus.p_value", c.p_value)
-            .result("comparison.bending_modulus.test", &c.test)
-            .result("comparison.bending_modulus.welch_p_value", c.welch_p_value))
+        let key = |f: &str| format!("comparison.bending_modulus.{f}");
+        let pairs: Vec<PairwiseResult> = c
+            .all_species
+            .pairwise
+            .iter()
+            .map(|p| PairwiseResult {
+                a: p.a.clone(),
+                b: p.b.clone(),
+                p_value: p.p_value,
+                p_holm: p.p_holm,
+            })
+            .collect();
+        let mut out = StepOutput::new(c.clone())
+            .result(key("p_value"), c.p_value)
+            .result(key("test"), &c.test)
+            .result(key("welch_p_value"), c.welch_p_value)
+            .result(key("pairwise"), pairs);
+        if let (Some(kw), Some(test)) = (
+            &c.all_species.kruskal_wallis,
+            c.all_species.kruskal_wallis_test(),
+        ) {
+            out = out
+                .result(key("kruskal_wallis.statistic"), kw.statistic)
+                .result(key("kruskal_wallis.p_value"), kw.p_value)
+                .result(key("kruskal_wallis.df"), kw.df)
+                .result(key("kruskal_wallis.test"), test);
+        }
+        Ok(out)
     }
+}
+
+/// One element of `comparison.bending_modulus.pairwise` in results.json.
+#[derive(Debug, Clone, Serialize)]
+struct PairwiseResult {
+    a: String,
+    b: String,
+    p_value: f64,
+    p_holm: f64,
 }

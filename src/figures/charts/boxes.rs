@@ -96,12 +96,44 @@ fn jitter(i: usize) -> f64 {
     ((i as f64 + 1.0) * PHI_FRAC).fract() - 0.5
 }
 
+/// A bracket joining boxes `left` and `right` (group indices) with a label above it: one
+/// pairwise test of Fig. 2b when there are more than two species.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairBracket {
+    pub left: usize,
+    pub right: usize,
+    pub label: String,
+}
+
 /// Draws [`BoxPlot`]. Groups are refused if their statistics are non-finite or unordered;
 /// non-finite raw points are skipped.
 pub fn box_plot(spec: &BoxPlot) -> Result<String, FigureError> {
+    box_plot_with_pairs(spec, &[])
+}
+
+/// [`box_plot`] with one labelled bracket per pair above the boxes, the narrowest pairs lowest,
+/// each on its own level so that no two labels overlap.
+pub fn box_plot_with_pairs(
+    spec: &BoxPlot,
+    brackets: &[PairBracket],
+) -> Result<String, FigureError> {
     const PANEL: &str = "box_plot";
     if spec.groups.is_empty() {
         return Err(FigureError::NoFiniteData { panel: PANEL });
+    }
+    if let Some(b) = brackets
+        .iter()
+        .find(|b| b.left == b.right || b.left.max(b.right) >= spec.groups.len())
+    {
+        return Err(FigureError::InvalidParameter {
+            panel: PANEL,
+            reason: format!(
+                "bracket {}–{} does not join two of the {} groups",
+                b.left,
+                b.right,
+                spec.groups.len()
+            ),
+        });
     }
     for g in &spec.groups {
         g.stats.validate(PANEL)?;
@@ -113,7 +145,7 @@ pub fn box_plot(spec: &BoxPlot) -> Result<String, FigureError> {
     }))
     .ok_or(FigureError::NoFiniteData { panel: PANEL })?;
     let n = spec.groups.len();
-    let yr = padded(
+    let mut yr = padded(
         ys,
         if spec.annotation.is_some() {
             0.15
@@ -121,6 +153,14 @@ pub fn box_plot(spec: &BoxPlot) -> Result<String, FigureError> {
             0.06
         },
     );
+    // Bracket levels above the data: 9 % of the data span each, narrowest pair lowest.
+    let mut order: Vec<&PairBracket> = brackets.iter().collect();
+    order.sort_by_key(|b| b.left.abs_diff(b.right));
+    let level_step = 0.09 * (ys.1 - ys.0).max(f64::MIN_POSITIVE);
+    let data_top = ys.1 + 0.03 * (ys.1 - ys.0);
+    if !order.is_empty() {
+        yr.end += order.len() as f64 * level_step;
+    }
     render(spec.size, |root| {
         let mut chart = super::common::builder(root)
             .build_cartesian_2d(-0.5..(n as f64 - 0.5), yr.clone())
@@ -204,6 +244,24 @@ pub fn box_plot(spec: &BoxPlot) -> Result<String, FigureError> {
                 });
             chart.draw_series(pts).map_err(draw_err)?;
         }
+        for (level, b) in order.iter().enumerate() {
+            let (l, r) = (b.left.min(b.right) as f64, b.left.max(b.right) as f64);
+            let y = data_top + (level as f64 + 0.6) * level_step;
+            let tick = 0.25 * level_step;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(l, y - tick), (l, y), (r, y), (r, y - tick)],
+                    style::INK.stroke_width(1),
+                )))
+                .map_err(draw_err)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    b.label.clone(),
+                    ((l + r) / 2.0, y),
+                    style::font(style::TICK_PX).pos(Pos::new(HPos::Center, VPos::Bottom)),
+                )))
+                .map_err(draw_err)?;
+        }
         if let Some(a) = &spec.annotation {
             let pos = Pos::new(HPos::Center, VPos::Top);
             let top = yr.end - 0.02 * (yr.end - yr.start);
@@ -274,6 +332,43 @@ mod tests {
         );
         // 3 finite points per group, NaN skipped
         assert_eq!(svg.matches("<circle").count(), 6);
+    }
+
+    #[test]
+    fn pair_brackets_are_drawn_and_checked() {
+        let spec = BoxPlot {
+            size: Size::PANEL,
+            y: Axis::new("B", "J m"),
+            groups: vec![group("a", S), group("b", S), group("c", S)],
+            annotation: Some("Kruskal–Wallis p = 0.010".into()),
+        };
+        let pairs: Vec<PairBracket> = [
+            (0, 1, "p = 0.021"),
+            (0, 2, "p = 0.300"),
+            (1, 2, "p = 0.042"),
+        ]
+        .into_iter()
+        .map(|(left, right, l)| PairBracket {
+            left,
+            right,
+            label: l.into(),
+        })
+        .collect();
+        let svg = box_plot_with_pairs(&spec, &pairs).unwrap();
+        assert_panel(
+            &svg,
+            &["p = 0.021", "p = 0.300", "p = 0.042", "Kruskal–Wallis"],
+        );
+        assert_eq!(
+            box_plot_with_pairs(&spec, &[]).unwrap(),
+            box_plot(&spec).unwrap()
+        );
+        let bad = PairBracket {
+            left: 1,
+            right: 3,
+            label: "x".into(),
+        };
+        assert!(box_plot_with_pairs(&spec, &[bad]).is_err());
     }
 
     #[test]

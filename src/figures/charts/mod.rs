@@ -16,7 +16,9 @@ pub use bars::{
     FrequencyBars, FrequencyBin, Histogram, HistogramWithCurve, frequency_bars,
     histogram_with_curve,
 };
-pub use boxes::{BoxGroup, BoxPlot, BoxStats, box_plot, p_value_label};
+pub use boxes::{
+    BoxGroup, BoxPlot, BoxStats, PairBracket, box_plot, box_plot_with_pairs, p_value_label,
+};
 pub use broken::BrokenAxis;
 pub use classes::{TwoClassScatter, two_class_scatter};
 pub use common::{Axis, Series};

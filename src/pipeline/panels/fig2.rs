@@ -1,12 +1,14 @@
 //! Figure 2: a representative force–deflection measurement with its fit (2a) and the box plot
-//! of bending moduli per species with the p-value (2b).
+//! of bending moduli per species with the p-value (2b): the paper's Mann–Whitney p with two
+//! species; with more, the Kruskal–Wallis p over all and a bracket per pair with its
+//! Holm-adjusted Mann–Whitney p.
 
 use super::panel::{PanelOutput, PanelParams, fig, line_of, output, species, unknown};
 use crate::analysis::bending::ForceCurve;
 use crate::error::Result;
 use crate::figures::charts::{
-    Axis, BoxGroup, BoxPlot, BoxStats, FitSeries, ScatterFit, Series, box_plot, p_value_label,
-    scatter_with_fit,
+    Axis, BoxGroup, BoxPlot, BoxStats, FitSeries, PairBracket, ScatterFit, Series, box_plot,
+    box_plot_with_pairs, p_value_label, scatter_with_fit,
 };
 use crate::figures::style::Size;
 use crate::pipeline::bending::{BendingModuli, Comparison};
@@ -18,7 +20,7 @@ impl StepKind for Fig2Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig2_panel";
-    const VERSION: u32 = 6;
+    const VERSION: u32 = 7;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {
@@ -123,11 +125,55 @@ fn fig2b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
             points: pts,
         });
     }
+    let all_species = &cmp.all_species;
+    let (annotation, brackets, test) = match &all_species.kruskal_wallis {
+        // Two species: the paper's single p-value, drawn as before.
+        None => (
+            p_value_label(cmp.p_value).map_err(fig)?,
+            Vec::new(),
+            cmp.test.clone(),
+        ),
+        Some(kw) => {
+            let index = |id: &str| all.iter().position(|(s, _)| s == id);
+            let mut brackets = Vec::new();
+            for pair in &all_species.pairwise {
+                if let (Some(left), Some(right)) = (index(&pair.a), index(&pair.b)) {
+                    brackets.push(PairBracket {
+                        left,
+                        right,
+                        label: p_value_label(pair.p_holm).map_err(fig)?,
+                    });
+                }
+            }
+            let test = format!(
+                "{} over all {} species (brackets: two-sided Mann–Whitney U per pair, \
+                 Holm-adjusted); the paper's pair {}–{}: {}, p = {:.3e}",
+                all_species
+                    .kruskal_wallis_test()
+                    .unwrap_or("Kruskal-Wallis H"),
+                all.len(),
+                cmp.species_a,
+                cmp.species_b,
+                cmp.test,
+                cmp.p_value
+            );
+            (
+                format!("Kruskal–Wallis {}", p_value_label(kw.p_value).map_err(fig)?),
+                brackets,
+                test,
+            )
+        }
+    };
     let spec = BoxPlot {
         size: Size::PANEL,
         y: Axis::new("Bending modulus B", "10⁻¹⁶ J m"),
         groups,
-        annotation: Some(p_value_label(cmp.p_value).map_err(fig)?),
+        annotation: Some(annotation),
+    };
+    let svg = if brackets.is_empty() {
+        box_plot(&spec)
+    } else {
+        box_plot_with_pairs(&spec, &brackets)
     };
     output(
         p,
@@ -137,8 +183,8 @@ fn fig2b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
              median of its 2–10 measurements). Box limits: first and third quartile; whiskers: \
              the last measurement within one inter-quartile distance of the box. p-value: {} \
              (paper: 6.87×10⁻³).",
-            cmp.test
+            test
         ),
-        box_plot(&spec).map_err(fig)?,
+        svg.map_err(fig)?,
     )
 }
