@@ -7,6 +7,14 @@
 //! Because the weights make Σw the number of filaments, a cluster bootstrap over filaments
 //! (resampling whole filaments) gives a second, dependence-robust uncertainty.
 //!
+//! The bootstrap scales to millions of events by working on sufficient statistics: a
+//! replicate's log-likelihood depends on it only through how often each filament was drawn, so
+//! events are aggregated once into cells of identical length (per filament, success and
+//! failure weight), a replicate is a vector of filament multiplicities, and each replicate is
+//! solved by Newton's method warm-started at the full-sample MLE (`stats::logistic_cells`; 3–5
+//! passes over the cells instead of BFGS over a copied resample). The full-sample fit itself
+//! stays argmin BFGS on the events.
+//!
 //! The critical-length distribution implied by the fit is logistic with location L_c and scale
 //! ΔL_c, so its quantiles (Fig. 3d) are L_c + ΔL_c·ln(q/(1 − q)).
 //!
@@ -16,9 +24,9 @@
 
 use super::{AnalysisError, AnalysisWarning, input_checks};
 use crate::dataset::schema::BucklingRow;
+use crate::stats::logistic_cells::{CellWeights, ClusteredCells, fit_newton};
 use crate::stats::{bootstrap, logistic, quantile};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 const STEP: &str = "buckling logistic regression";
@@ -239,46 +247,159 @@ pub struct CriticalLengthBootstrap {
     pub width_um: bootstrap::PercentileInterval,
 }
 
-/// Groups rows by filament (sorted by id) for cluster resampling.
-pub(crate) fn by_filament(rows: &[BucklingRow]) -> Vec<Vec<BucklingRow>> {
-    let mut map: BTreeMap<&str, Vec<BucklingRow>> = BTreeMap::new();
-    for r in rows {
-        map.entry(r.filament.as_str()).or_default().push(r.clone());
-    }
-    map.into_values().collect()
+/// Newton iterations allowed per bootstrap replicate; replicates without a finite MLE
+/// (separated resamples) stop here or at a singular information and count as failed.
+pub(crate) const REPLICATE_MAX_ITERS: u64 = 100;
+
+/// The events of one species aggregated for the filament bootstrap (see the module doc).
+/// Filaments are numbered in id order, the order in which resamples draw them.
+pub(crate) struct FilamentCells {
+    /// Full-sample weighted mean length, the centre of the one-regressor design.
+    pub centre_um: f64,
+    /// Cells of x = (1, L − centre).
+    pub length: ClusteredCells,
+    /// Cells of x = (L, v₀^{−1/3}) (the two-regressor design), when asked for.
+    pub length_velocity: Option<ClusteredCells>,
+    /// Per filament: Σw and Σw·v₀ (for a replicate's mean velocity).
+    weight: Vec<f64>,
+    weighted_velocity: Vec<f64>,
 }
 
-/// Runs `fit` on `replicates` filament resamples drawn from `rng`; returns the successful
-/// parameter vectors (in replicate order) and the number of failures. Deterministic for a seed
-/// at any thread count: resamples are drawn first, fits collected in index order.
-pub(crate) fn filament_bootstrap<F>(
-    rows: &[BucklingRow],
-    replicates: usize,
-    rng: &mut ChaCha8Rng,
-    fit: F,
-) -> (Vec<Vec<f64>>, usize)
-where
-    F: Fn(&[BucklingRow]) -> Option<Vec<f64>> + Sync,
-{
-    let clusters = by_filament(rows);
-    let draws = bootstrap::cluster_resamples(clusters.len(), replicates, rng);
-    let results: Vec<Option<Vec<f64>>> = draws
-        .par_iter()
-        .map(|idx| {
-            let sample: Vec<BucklingRow> = idx
-                .iter()
-                .flat_map(|&i| clusters[i].iter().cloned())
-                .collect();
-            fit(&sample)
+impl FilamentCells {
+    pub(crate) fn new(rows: &[BucklingRow], with_velocity: bool) -> Result<Self, AnalysisError> {
+        let mut index: BTreeMap<&str, usize> = BTreeMap::new();
+        for r in rows {
+            index.insert(r.filament.as_str(), 0);
+        }
+        for (i, v) in index.values_mut().enumerate() {
+            *v = i;
+        }
+        let n = index.len();
+        let filament = |r: &BucklingRow| index.get(r.filament.as_str()).copied().unwrap_or(0);
+        let total: f64 = rows.iter().map(|r| r.weight).sum();
+        let centre_um = rows.iter().map(|r| r.weight * r.length_um).sum::<f64>() / total;
+        let err = |source| AnalysisError::Stats { step: STEP, source };
+        let length = ClusteredCells::new(
+            n,
+            rows.iter().map(|r| {
+                (
+                    filament(r),
+                    [1.0, r.length_um - centre_um],
+                    r.buckled,
+                    r.weight,
+                )
+            }),
+        )
+        .map_err(err)?;
+        let length_velocity = if with_velocity {
+            Some(
+                ClusteredCells::new(
+                    n,
+                    rows.iter().map(|r| {
+                        (
+                            filament(r),
+                            [r.length_um, r.velocity_um_s.powf(-1.0 / 3.0)],
+                            r.buckled,
+                            r.weight,
+                        )
+                    }),
+                )
+                .map_err(err)?,
+            )
+        } else {
+            None
+        };
+        let mut weight = vec![0.0; n];
+        let mut weighted_velocity = vec![0.0; n];
+        for r in rows {
+            let k = filament(r);
+            weight[k] += r.weight;
+            weighted_velocity[k] += r.weight * r.velocity_um_s;
+        }
+        Ok(Self {
+            centre_um,
+            length,
+            length_velocity,
+            weight,
+            weighted_velocity,
         })
-        .collect();
-    let failed = results.iter().filter(|r| r.is_none()).count();
-    (results.into_iter().flatten().collect(), failed)
+    }
+
+    pub(crate) fn n_filaments(&self) -> usize {
+        self.weight.len()
+    }
+
+    /// Weighted mean velocity of the replicate with multiplicities `m` (v̄₀ of its fit).
+    pub(crate) fn mean_velocity_um_s(&self, m: &[u32]) -> f64 {
+        let (mut total, mut wv) = (0.0, 0.0);
+        for (k, &mk) in m.iter().enumerate() {
+            if mk > 0 {
+                let f = f64::from(mk);
+                total += f * self.weight[k];
+                wv += f * self.weighted_velocity[k];
+            }
+        }
+        wv / total
+    }
+
+    /// The checks `fit_critical_length` makes before optimising, on the replicate's length
+    /// cells: both outcomes present, Σw ≥ 2, and outcomes not separable in length (neither
+    /// every buckled event shorter than every other nor the reverse, ties counting as
+    /// separated). False where the replicate has no interior one-regressor MLE.
+    pub(crate) fn has_interior_fit(&self, w: &CellWeights) -> bool {
+        let (mut total, mut no, mut yes) = (0.0, empty_range(), empty_range());
+        for ((x, &s), &f) in self.length.x().iter().zip(&w.success).zip(&w.failure) {
+            total += s + f;
+            if f > 0.0 {
+                no = (no.0.min(x[1]), no.1.max(x[1]));
+            }
+            if s > 0.0 {
+                yes = (yes.0.min(x[1]), yes.1.max(x[1]));
+            }
+        }
+        let both_outcomes = no.0.is_finite() && yes.0.is_finite();
+        // Reversed separation (an error) or separation (the boundary fit, ΔL_c = 0): no MLE.
+        let separable = yes.1 < no.0 || no.1 <= yes.0;
+        both_outcomes && total >= 2.0 && !separable
+    }
+
+    /// (L_c, ΔL_c) of the replicate with multiplicities `m`, by Newton from `start` (β in the
+    /// centred design); `None` where `fit_critical_length` would give no interior estimate.
+    pub(crate) fn replicate_critical_length(&self, m: &[u32], start: [f64; 2]) -> Option<[f64; 2]> {
+        let w = self.length.weights(m);
+        if !self.has_interior_fit(&w) {
+            return None;
+        }
+        let fit = fit_newton(self.length.x(), &w, start, REPLICATE_MAX_ITERS).ok()?;
+        let [b0, b1] = fit.beta;
+        (!fit.separated && b1 > 0.0).then(|| [self.centre_um - b0 / b1, 1.0 / b1])
+    }
+
+    /// β of the centred design for a fitted (L_c, ΔL_c): the warm start of the replicates.
+    pub(crate) fn centred_beta(&self, median_um: f64, width_um: f64) -> [f64; 2] {
+        [(self.centre_um - median_um) / width_um, 1.0 / width_um]
+    }
+}
+
+/// (min, max) of no values.
+fn empty_range() -> (f64, f64) {
+    (f64::INFINITY, f64::NEG_INFINITY)
 }
 
 /// Percentile intervals of (L_c, ΔL_c) over `replicates` filament resamples (default 200).
 pub fn bootstrap_critical_length(
     rows: &[BucklingRow],
+    replicates: usize,
+    rng: &mut ChaCha8Rng,
+) -> Result<CriticalLengthBootstrap, AnalysisError> {
+    let fit = fit_critical_length(rows)?;
+    bootstrap_critical_length_from(rows, &fit, replicates, rng)
+}
+
+/// [`bootstrap_critical_length`] given the full-sample fit (the replicates' warm start).
+pub fn bootstrap_critical_length_from(
+    rows: &[BucklingRow],
+    fit: &CriticalLengthFit,
     replicates: usize,
     rng: &mut ChaCha8Rng,
 ) -> Result<CriticalLengthBootstrap, AnalysisError> {
@@ -288,11 +409,20 @@ pub fn bootstrap_critical_length(
             reason: format!("bootstrap needs at least 2 replicates, got {replicates}"),
         });
     }
-    let (ok, failed) = filament_bootstrap(rows, replicates, rng, |sample| {
-        let f = fit_critical_length(sample).ok()?;
-        (f.critical_length_um.width > 0.0)
-            .then(|| vec![f.critical_length_um.median, f.critical_length_um.width])
+    let s = fit.critical_length_um;
+    if s.width.is_nan() || s.width <= 0.0 {
+        return Err(AnalysisError::Unidentifiable {
+            step: STEP,
+            reason: "separable outcomes: there is no interior estimate to resample".into(),
+        });
+    }
+    let cells = FilamentCells::new(rows, false)?;
+    let start = cells.centred_beta(s.median, s.width);
+    let results = bootstrap::map_replicates(cells.n_filaments(), replicates, rng, |m| {
+        cells.replicate_critical_length(m, start)
     });
+    let failed = results.iter().filter(|r| r.is_none()).count();
+    let ok: Vec<[f64; 2]> = results.into_iter().flatten().collect();
     let column = |k: usize| ok.iter().map(|v| v[k]).collect::<Vec<f64>>();
     let err = |source| AnalysisError::Stats { step: STEP, source };
     Ok(CriticalLengthBootstrap {
@@ -402,7 +532,7 @@ pub fn analyze_buckling(
 ) -> Result<BucklingAnalysis, AnalysisError> {
     let mut fit = fit_critical_length(rows)?;
     let bootstrap = if fit.critical_length_um.width > 0.0 {
-        let b = bootstrap_critical_length(rows, bootstrap_replicates, rng)?;
+        let b = bootstrap_critical_length_from(rows, &fit, bootstrap_replicates, rng)?;
         if b.failed > 0 {
             fit.warnings.push(AnalysisWarning::BootstrapFailures {
                 failed: b.failed,
@@ -464,6 +594,124 @@ pub(crate) mod tests {
             }
         }
         rows
+    }
+
+    /// The bootstrap as it was before aggregation, kept as the reference: materialise each
+    /// resample (filaments in id order, drawn by `cluster_resamples`) and refit it with
+    /// `fit` (BFGS on the copied events). Returns every replicate's value, `None` for failures.
+    pub(crate) fn reference_bootstrap<F>(
+        rows: &[BucklingRow],
+        replicates: usize,
+        rng: &mut ChaCha8Rng,
+        fit: F,
+    ) -> Vec<Option<[f64; 2]>>
+    where
+        F: Fn(&[BucklingRow]) -> Option<[f64; 2]>,
+    {
+        let mut map: BTreeMap<&str, Vec<BucklingRow>> = BTreeMap::new();
+        for r in rows {
+            map.entry(r.filament.as_str()).or_default().push(r.clone());
+        }
+        let clusters: Vec<Vec<BucklingRow>> = map.into_values().collect();
+        bootstrap::cluster_resamples(clusters.len(), replicates, rng)
+            .iter()
+            .map(|idx| {
+                let sample: Vec<BucklingRow> = idx
+                    .iter()
+                    .flat_map(|&i| clusters[i].iter().cloned())
+                    .collect();
+                fit(&sample)
+            })
+            .collect()
+    }
+
+    /// Same failures, and values within `rel` (BFGS stops at ‖∇‖ ≈ 1e-11, Newton at rounding).
+    pub(crate) fn assert_same_replicates(
+        new: &[Option<[f64; 2]>],
+        old: &[Option<[f64; 2]>],
+        rel: f64,
+    ) {
+        assert_eq!(new.len(), old.len());
+        for (i, (a, b)) in new.iter().zip(old).enumerate() {
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    for k in 0..2 {
+                        assert!(
+                            (a[k] - b[k]).abs() <= rel * b[k].abs(),
+                            "replicate {i}: {a:?} vs {b:?}"
+                        );
+                    }
+                }
+                (None, None) => {}
+                _ => panic!("replicate {i}: aggregated {a:?} vs reference {b:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn aggregated_newton_replicates_equal_refitted_resamples() {
+        let old_fit = |sample: &[BucklingRow]| {
+            let f = fit_critical_length(sample).ok()?;
+            (f.critical_length_um.width > 0.0)
+                .then_some([f.critical_length_um.median, f.critical_length_um.width])
+        };
+        // A paper-sized population, and a small one whose resamples are often separable or
+        // one-sided (so the failure classification is exercised too).
+        for (lc, width, n, seed, reps) in [(161.0, 35.0, 150, 12, 64), (150.0, 40.0, 15, 3, 200)] {
+            let rows = simulate(lc, width, n, &mut ChaCha8Rng::seed_from_u64(seed));
+            let Ok(full) = fit_critical_length(&rows) else {
+                panic!("seed {seed}: the full sample must have an interior fit")
+            };
+            let cells = FilamentCells::new(&rows, false).unwrap();
+            let s = full.critical_length_um;
+            let start = cells.centred_beta(s.median, s.width);
+            let new = bootstrap::map_replicates(
+                cells.n_filaments(),
+                reps,
+                &mut ChaCha8Rng::seed_from_u64(seed + 1),
+                |m| cells.replicate_critical_length(m, start),
+            );
+            let old = reference_bootstrap(
+                &rows,
+                reps,
+                &mut ChaCha8Rng::seed_from_u64(seed + 1),
+                old_fit,
+            );
+            assert_same_replicates(&new, &old, 1e-8);
+            let failed = new.iter().filter(|r| r.is_none()).count();
+            if n < 20 {
+                assert!(failed > 5 && failed < reps, "{failed} of {reps} failed");
+            } else {
+                assert_eq!(failed, 0);
+            }
+        }
+    }
+
+    #[test]
+    fn cells_aggregate_repeated_lengths_exactly() {
+        // Filament a: two events at 100 µm (one buckled), b: one at 150 µm, c: one at 200 µm.
+        let rows = vec![
+            row("a", 100.0, true, 0.5),
+            row("a", 100.0, false, 0.5),
+            row("b", 150.0, false, 1.0),
+            row("c", 200.0, true, 1.0),
+        ];
+        let cells = FilamentCells::new(&rows, false).unwrap();
+        assert_eq!((cells.n_filaments(), cells.length.n_cells()), (3, 3));
+        let w = cells.length.weights(&[2, 0, 1]);
+        // a twice: success 1.0 and failure 1.0 at 100 µm; b not drawn; c once at 200 µm.
+        assert_eq!(
+            (w.success, w.failure),
+            (vec![1.0, 0.0, 1.0], vec![1.0, 0.0, 0.0])
+        );
+        let interior = |m: &[u32]| cells.has_interior_fit(&cells.length.weights(m));
+        assert!(interior(&[1, 1, 1]));
+        assert_eq!(cells.mean_velocity_um_s(&[1, 1, 1]), 2.0);
+        // Without b no failure lies above a success (quasi-separation), nor without a.
+        assert!(!interior(&[2, 0, 1]));
+        assert!(!interior(&[0, 1, 1]));
+        // One outcome only.
+        assert!(!interior(&[0, 2, 0]));
     }
 
     fn row(f: &str, l: f64, y: bool, w: f64) -> BucklingRow {
@@ -582,24 +830,85 @@ pub(crate) mod tests {
         assert_eq!(run(1), run(3));
     }
 
+    /// P(X ≤ k) for X ~ Binomial(n, p), summing the pmf in log space (no underflow of
+    /// (1 − p)ⁿ for large n).
+    fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
+        use crate::stats::special::ln_gamma;
+        let nf = n as f64;
+        (0..=k.min(n))
+            .map(|j| {
+                let j = j as f64;
+                (ln_gamma(nf + 1.0) - ln_gamma(j + 1.0) - ln_gamma(nf - j + 1.0)
+                    + j * p.ln()
+                    + (nf - j) * (1.0 - p).ln())
+                .exp()
+            })
+            .sum()
+    }
+
+    #[test]
+    fn binomial_cdf_matches_closed_forms() {
+        assert!((binomial_cdf(0, 10, 0.3) - 0.7f64.powi(10)).abs() < 1e-15);
+        assert!((binomial_cdf(10, 10, 0.3) - 1.0).abs() < 1e-12);
+        // n = 2: P(X ≤ 1) = 1 − p².
+        assert!((binomial_cdf(1, 2, 0.95) - (1.0 - 0.95 * 0.95)).abs() < 1e-15);
+    }
+
     #[test]
     fn reported_standard_errors_have_nominal_coverage() {
-        // 60 independent populations: |L̂c − 161| < 1.96·SE should hold in ≈95 % of them.
-        let mut rng = ChaCha8Rng::seed_from_u64(77);
-        let mut covered = [0usize; 2];
-        for _ in 0..60 {
-            let f = fit_critical_length(&simulate(161.0, 35.0, 200, &mut rng)).unwrap();
-            covered[0] += usize::from(
-                (f.critical_length_um.median - 161.0).abs() < 1.96 * f.median_se_um.unwrap(),
+        // 1000 independent populations: |L̂c − 161| < 1.96·SE holds with probability 0.95 if
+        // the information-matrix SEs are right. Require the count to clear the 0.1 % lower
+        // quantile of Binomial(1000, 0.95), 927 (scipy.stats.binom: P(X ≤ 926) = 6.5e-4): a
+        // correct SE fails this with probability < 1e-3, while a true coverage of 90 % (SEs
+        // about 20 % too small) passes it with probability 1.8e-3.
+        const N: usize = 1000;
+        let threshold = (0..=N)
+            .find(|&k| binomial_cdf(k, N, 0.95) > 1e-3)
+            .unwrap_or(N);
+        assert_eq!(threshold, 927);
+        assert!(1.0 - binomial_cdf(threshold - 1, N, 0.90) < 2e-3);
+        // And the 0.1 % upper quantile, 970, for the case where coverage should be nominal.
+        let upper = (0..=N)
+            .find(|&k| 1.0 - binomial_cdf(k, N, 0.95) < 1e-3)
+            .unwrap_or(N);
+        assert_eq!(upper, 970);
+        // Two populations: repeated observations of a filament buckle together (so the 1/N
+        // weights make each filament one Bernoulli trial and the SEs should be nominal:
+        // two-sided; observed 941 and 945), or independently (the weights then discard
+        // information and the SEs are conservative: one-sided; observed 990 and 977).
+        for (correlated, seed) in [(true, 78), (false, 77)] {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut covered = [0usize; 2];
+            for _ in 0..N {
+                let mut rows = simulate(161.0, 35.0, 200, &mut rng);
+                if correlated {
+                    let mut first: BTreeMap<String, bool> = BTreeMap::new();
+                    for r in &mut rows {
+                        r.buckled = *first.entry(r.filament.clone()).or_insert(r.buckled);
+                    }
+                }
+                let f = fit_critical_length(&rows).unwrap();
+                covered[0] += usize::from(
+                    (f.critical_length_um.median - 161.0).abs() < 1.96 * f.median_se_um.unwrap(),
+                );
+                covered[1] += usize::from(
+                    (f.critical_length_um.width - 35.0).abs() < 1.96 * f.width_se_um.unwrap(),
+                );
+            }
+            eprintln!(
+                "coverage {covered:?} of {N} (bounds {threshold}..={upper}), correlated {correlated}"
             );
-            covered[1] += usize::from(
-                (f.critical_length_um.width - 35.0).abs() < 1.96 * f.width_se_um.unwrap(),
+            assert!(
+                covered.iter().all(|&c| c >= threshold),
+                "coverage {covered:?} of {N}, need {threshold}"
             );
+            if correlated {
+                assert!(
+                    covered.iter().all(|&c| c <= upper),
+                    "coverage {covered:?} of {N}"
+                );
+            }
         }
-        assert!(
-            covered.iter().all(|&c| c >= 50),
-            "coverage {covered:?} of 60"
-        );
     }
 
     #[test]

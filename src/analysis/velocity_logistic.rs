@@ -14,11 +14,16 @@
 //! decreasing in L, so its median is η̂ and its quartiles are η at the 75th and 25th
 //! percentiles L_c(v̄₀) ± ΔL_c·ln 3.
 //!
+//! The filament bootstrap refits aggregated cells by Newton's method from the full-sample MLE
+//! (see `buckling_logistic`); the full-sample fit is argmin BFGS on the events.
+//!
 //! Units: B nN·µm² (converted from J·m), v₀ µm/s, η nN·s/µm², lengths µm.
 
+use super::buckling_logistic::REPLICATE_MAX_ITERS;
 use super::{AnalysisError, AnalysisWarning, buckling_logistic, input_checks, units};
 use crate::dataset::schema::BucklingRow;
 use crate::stats::bootstrap;
+use crate::stats::logistic_cells::fit_newton;
 use crate::stats::{logistic, quantile};
 use rand_chacha::ChaCha8Rng;
 
@@ -206,26 +211,32 @@ pub struct FrictionBootstrap {
 }
 
 /// Resamples filaments (as `buckling_logistic::bootstrap_critical_length`) and refits (η, ΔL_c)
-/// with the same Γ_c and B; replicates without an interior optimum count as failed.
+/// with the same Γ_c and B; replicates without an interior optimum count as failed. `fit` is
+/// the full-sample [`fit_friction`] of `rows` (the replicates' warm start).
+///
+/// Each replicate passes the checks `fit_friction` makes — an interior one-regressor fit, a
+/// two-regressor optimum that is not separated, 1/ΔL_c > 0 and c > 0, a positive 25th
+/// percentile critical length at the replicate's mean velocity — on aggregated cells, by
+/// Newton's method (see `buckling_logistic`'s module doc), without copying events.
 pub fn bootstrap_friction(
     rows: &[BucklingRow],
-    critical_gamma: f64,
-    bending_modulus_Jm: f64,
+    fit: &FrictionFit,
     replicates: usize,
     rng: &mut ChaCha8Rng,
 ) -> Result<FrictionBootstrap, AnalysisError> {
-    check_inputs(rows, critical_gamma, bending_modulus_Jm)?;
+    check_inputs(rows, fit.critical_gamma, fit.bending_modulus_Jm)?;
     if replicates < 2 {
         return Err(AnalysisError::Unidentifiable {
             step: STEP,
             reason: format!("bootstrap needs at least 2 replicates, got {replicates}"),
         });
     }
-    let (ok, failed) = buckling_logistic::filament_bootstrap(rows, replicates, rng, |sample| {
-        let f = fit_friction(sample, critical_gamma, bending_modulus_Jm).ok()?;
-        (!f.warnings.contains(&AnalysisWarning::SeparatedTwoRegressor))
-            .then(|| vec![f.friction_nNs_per_um2.median, f.width_um])
+    let cells = FrictionCells::new(rows, fit)?;
+    let results = bootstrap::map_replicates(cells.cells.n_filaments(), replicates, rng, |m| {
+        cells.replicate(m)
     });
+    let failed = results.iter().filter(|r| r.is_none()).count();
+    let ok: Vec<[f64; 2]> = results.into_iter().flatten().collect();
     let column = |k: usize| ok.iter().map(|v| v[k]).collect::<Vec<f64>>();
     let err = |source| AnalysisError::Stats { step: STEP, source };
     Ok(FrictionBootstrap {
@@ -234,6 +245,51 @@ pub fn bootstrap_friction(
         friction_nNs_per_um2: bootstrap::percentile_interval(&column(0)).map_err(err)?,
         width_um: bootstrap::percentile_interval(&column(1)).map_err(err)?,
     })
+}
+
+/// The aggregated events and warm starts of the friction bootstrap.
+struct FrictionCells {
+    cells: buckling_logistic::FilamentCells,
+    start_one: [f64; 2],
+    start_two: [f64; 2],
+    critical_gamma: f64,
+    b_nn_um2: f64,
+}
+
+impl FrictionCells {
+    fn new(rows: &[BucklingRow], fit: &FrictionFit) -> Result<Self, AnalysisError> {
+        let cells = buckling_logistic::FilamentCells::new(rows, true)?;
+        // Warm starts: the one-regressor fit as the two-regressor fit sees it at v̄₀, and the
+        // two-regressor MLE itself.
+        let start_one = cells.centred_beta(fit.critical_length_at_mean_velocity_um, fit.width_um);
+        Ok(Self {
+            cells,
+            start_one,
+            start_two: [1.0 / fit.width_um, -fit.length_scale_um / fit.width_um],
+            critical_gamma: fit.critical_gamma,
+            b_nn_um2: units::jm_to_nn_um2(fit.bending_modulus_Jm),
+        })
+    }
+
+    /// (η̂, ΔL_c) of the replicate with filament multiplicities `m`, or `None` where
+    /// `fit_friction` on the copied resample would fail or be separated.
+    fn replicate(&self, m: &[u32]) -> Option<[f64; 2]> {
+        self.cells.replicate_critical_length(m, self.start_one)?;
+        let two = self.cells.length_velocity.as_ref()?;
+        let w = two.weights(m);
+        let f = fit_newton(two.x(), &w, self.start_two, REPLICATE_MAX_ITERS).ok()?;
+        let [b1, b2] = f.beta;
+        if f.separated || !(b1 > 0.0 && b2 < 0.0) {
+            return None;
+        }
+        let (width, c) = (1.0 / b1, -b2 / b1);
+        let lc_mean = c * self.cells.mean_velocity_um_s(m).powf(-1.0 / 3.0);
+        let quartile_lengths = [0.25, 0.75].map(|q| quantile::logistic_quantile(lc_mean, width, q));
+        quartile_lengths
+            .iter()
+            .all(|&l| l > 0.0)
+            .then(|| [self.critical_gamma * self.b_nn_um2 / c.powi(3), width])
+    }
 }
 
 /// One point of the L_c(v₀) line and its inter-quartile band (Figs. 3e–g).
@@ -344,14 +400,7 @@ mod tests {
         let q = f.friction_nNs_per_um2;
         assert!(q.q25 < q.median && q.median < q.q75);
         // The filament bootstrap agrees with the information SE (within 1.5×) and covers 0.6.
-        let b = bootstrap_friction(
-            &rows,
-            GAMMA_C,
-            1.4e-16,
-            100,
-            &mut ChaCha8Rng::seed_from_u64(8),
-        )
-        .unwrap();
+        let b = bootstrap_friction(&rows, &f, 100, &mut ChaCha8Rng::seed_from_u64(8)).unwrap();
         assert!(
             (b.friction_nNs_per_um2.se / se).ln().abs() < 1.5f64.ln(),
             "{} vs {se}",
@@ -363,6 +412,54 @@ mod tests {
         let band = critical_length_band(&f, &grid);
         assert_eq!(band.len(), 5);
         assert!(band.windows(2).all(|w| w[1].median_um < w[0].median_um));
+    }
+
+    #[test]
+    fn aggregated_replicates_equal_refitted_resamples() {
+        use crate::analysis::buckling_logistic::tests::{
+            assert_same_replicates, reference_bootstrap,
+        };
+        let old_fit = |sample: &[BucklingRow]| {
+            let f = fit_friction(sample, GAMMA_C, 1.4e-16).ok()?;
+            (!f.warnings.contains(&AnalysisWarning::SeparatedTwoRegressor))
+                .then_some([f.friction_nNs_per_um2.median, f.width_um])
+        };
+        // Paper-sized, and small enough for failing replicates.
+        for (n, width, seed, reps) in [(200, 30.0, 31, 48), (16, 40.0, 5, 200)] {
+            let rows = simulate(0.6, 1.4e-16, width, n, &mut ChaCha8Rng::seed_from_u64(seed));
+            let full = fit_friction(&rows, GAMMA_C, 1.4e-16).unwrap();
+            let b =
+                bootstrap_friction(&rows, &full, reps, &mut ChaCha8Rng::seed_from_u64(2)).unwrap();
+            let old = reference_bootstrap(&rows, reps, &mut ChaCha8Rng::seed_from_u64(2), old_fit);
+            let old_failed = old.iter().filter(|r| r.is_none()).count();
+            assert_eq!(b.failed, old_failed);
+            let ok: Vec<[f64; 2]> = old.iter().flatten().copied().collect();
+            let col = |k: usize| ok.iter().map(|v| v[k]).collect::<Vec<f64>>();
+            let want = bootstrap::percentile_interval(&col(0)).unwrap();
+            let got = b.friction_nNs_per_um2;
+            for (x, y) in [
+                (got.ci95_low, want.ci95_low),
+                (got.ci95_high, want.ci95_high),
+                (got.se, want.se),
+            ] {
+                assert!((x - y).abs() <= 1e-7 * y.abs(), "{got:?} vs {want:?}");
+            }
+            if n < 20 {
+                assert!(
+                    old_failed > 5 && old_failed < reps,
+                    "{old_failed} of {reps} failed"
+                );
+            }
+            // Replicate by replicate, through the same aggregated path as the step.
+            let cells = FrictionCells::new(&rows, &full).unwrap();
+            let new = bootstrap::map_replicates(
+                cells.cells.n_filaments(),
+                reps,
+                &mut ChaCha8Rng::seed_from_u64(2),
+                |m| cells.replicate(m),
+            );
+            assert_same_replicates(&new, &old, 1e-7);
+        }
     }
 
     #[test]

@@ -57,7 +57,8 @@ impl StepKind for BucklingLogistic {
     type Params = BucklingParams;
     type Output = BucklingOutput;
     const NAME: &'static str = "buckling_logistic";
-    const VERSION: u32 = 1;
+    // 2: bootstrap replicates solved by Newton on aggregated cells.
+    const VERSION: u32 = 2;
 
     fn reads(_: &BucklingParams, species: Option<&str>) -> Vec<String> {
         buckling_file(species)
@@ -134,7 +135,8 @@ impl StepKind for VelocityLogistic {
     type Params = VelocityParams;
     type Output = VelocityOutput;
     const NAME: &'static str = "velocity_logistic";
-    const VERSION: u32 = 1;
+    // 2: bootstrap replicates solved by Newton on aggregated cells.
+    const VERSION: u32 = 2;
 
     fn reads(_: &VelocityParams, species: Option<&str>) -> Vec<String> {
         buckling_file(species)
@@ -155,7 +157,7 @@ impl StepKind for VelocityLogistic {
         let fit = fit_friction(rows, gc, b).map_err(errors::analysis)?;
         let mut rng = ctx.rng();
         let bootstrap =
-            bootstrap_friction(rows, gc, b, p.bootstrap, &mut rng).map_err(errors::analysis)?;
+            bootstrap_friction(rows, &fit, p.bootstrap, &mut rng).map_err(errors::analysis)?;
         let grid = velocity_grid(rows, p.grid_points).map_err(errors::analysis)?;
         let band = critical_length_band(&fit, &grid);
         let eta = fit.friction_nNs_per_um2;

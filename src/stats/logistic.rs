@@ -22,6 +22,8 @@ use super::StatsError;
 use argmin::core::{CostFunction, Error as ArgminError, Executor, Gradient, State};
 use argmin::solver::{linesearch::MoreThuenteLineSearch, quasinewton::BFGS};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// Logistic function 1/(1 + e^{−x}), evaluated without overflow.
@@ -41,6 +43,22 @@ pub fn log_sigmoid(x: f64) -> f64 {
     } else {
         x - x.exp().ln_1p()
     }
+}
+
+/// (log sig(±η), sig(η)) for outcome y (+ for y = 1), bit-identical to
+/// `(log_sigmoid(±eta), sigmoid(eta))`: every branch of both exponentiates −|η|, so one
+/// exponential serves both.
+fn log_likelihood_and_probability(eta: f64, y: bool) -> (f64, f64) {
+    let e = (-eta.abs()).exp();
+    let p = if eta >= 0.0 {
+        1.0 / (1.0 + e)
+    } else {
+        e / (1.0 + e)
+    };
+    // log_sigmoid(x) = −ln(1 + e^{−x}) for x ≥ 0, x − ln(1 + e^{x}) otherwise, x = ±η.
+    let x = if y { eta } else { -eta };
+    let ll = if x >= 0.0 { -e.ln_1p() } else { x - e.ln_1p() };
+    (ll, p)
 }
 
 /// Weighted binary outcomes with their regressor rows (each row has the same length p).
@@ -171,16 +189,185 @@ type BestPoint = Arc<Mutex<Option<(f64, Vec<f64>)>>>;
 /// It also remembers the evaluated point with the smallest gradient norm: near the optimum the
 /// cost is flat to rounding (~1e-16), so "best cost" (argmin's choice) is arbitrary within
 /// √ε of the optimum, while the gradient still resolves it to ~1e-12.
+///
+/// The line search asks for the cost and the gradient at the same trial points, one call
+/// each; both are computed in one pass over the events and the last point's pair is kept, so
+/// each trial point costs one pass instead of two. The per-event terms are computed in
+/// parallel (once per distinct event, see [`Distinct`]) and summed sequentially in event order,
+/// with the same expressions as [`LogisticData::log_likelihood`] and the gradient formula: the
+/// values, and hence the optimiser's path, are bit-identical to the serial per-event
+/// evaluation at any thread count.
 struct NegLogLik<'a> {
     data: &'a LogisticData,
     scale: Vec<f64>,
     total_weight: f64,
     best: BestPoint,
+    last: Mutex<Option<Evaluation>>,
+    /// Events with identical (row, outcome, weight) share their terms, see [`Distinct`].
+    distinct: Option<Distinct>,
+    /// Terms of ℓ and of the gradient per evaluated row, reused from pass to pass.
+    scratch: Mutex<(Vec<f64>, Vec<f64>)>,
 }
 
-impl NegLogLik<'_> {
+/// The distinct (row, outcome, weight) triples of the events, bit for bit: their terms of ℓ
+/// and of the gradient are equal, so each is computed once and the sums still run over the
+/// events in their order — the same values as the per-event loop, in a fraction of the
+/// exponentials when rows repeat (one length per filament, 1/N weights, two outcomes).
+struct Distinct {
+    /// An event index for each distinct triple.
+    representative: Vec<usize>,
+    /// Distinct triple of each event.
+    of_event: Vec<u32>,
+}
+
+/// Below this many events the terms are computed per event.
+const DISTINCT_MIN_EVENTS: usize = 10_000;
+
+impl Distinct {
+    /// `None` unless the events have at most half as many distinct triples.
+    fn find(data: &LogisticData) -> Option<Self> {
+        let n = data.rows.len();
+        if n < DISTINCT_MIN_EVENTS || u32::try_from(n).is_err() {
+            return None;
+        }
+        // One flat buffer of keys (row bits, outcome, weight bits), looked up by slice.
+        let p = data.rows.first().map_or(0, Vec::len);
+        let stride = p + 2;
+        let mut keys = Vec::with_capacity(n * stride);
+        for i in 0..n {
+            keys.extend(data.rows[i].iter().map(|x| x.to_bits()));
+            keys.push(u64::from(data.outcome[i]));
+            keys.push(data.weight[i].to_bits());
+        }
+        let mut index: HashMap<&[u64], u32> = HashMap::with_capacity(n / 4);
+        let mut representative = Vec::new();
+        let mut of_event = Vec::with_capacity(n);
+        for (i, key) in keys.chunks(stride).enumerate() {
+            let next = representative.len() as u32;
+            let id = *index.entry(key).or_insert(next);
+            if id == next {
+                representative.push(i);
+            }
+            of_event.push(id);
+        }
+        (representative.len() <= n / 2).then_some(Self {
+            representative,
+            of_event,
+        })
+    }
+}
+
+/// Cost and gradient at one scaled parameter.
+#[derive(Clone)]
+struct Evaluation {
+    gamma: Vec<f64>,
+    cost: f64,
+    gradient: Vec<f64>,
+}
+
+impl<'a> NegLogLik<'a> {
+    /// `share_terms`: look for repeated events (worth it for the many passes of a fit, not
+    /// for one evaluation).
+    fn new(data: &'a LogisticData, scale: Vec<f64>, best: BestPoint, share_terms: bool) -> Self {
+        Self {
+            data,
+            scale,
+            total_weight: data.total_weight(),
+            best,
+            last: Mutex::new(None),
+            distinct: if share_terms {
+                Distinct::find(data)
+            } else {
+                None
+            },
+            scratch: Mutex::new((Vec::new(), Vec::new())),
+        }
+    }
+
     fn unscale(&self, gamma: &[f64]) -> Vec<f64> {
         gamma.iter().zip(&self.scale).map(|(g, s)| g / s).collect()
+    }
+
+    /// Cost and gradient at `gamma`, from the last evaluation when it was at the same point.
+    fn evaluate(&self, gamma: &[f64]) -> Result<Evaluation, ArgminError> {
+        if gamma.iter().any(|g| !g.is_finite()) {
+            return Err(ArgminError::msg("non-finite parameter in line search"));
+        }
+        let same = |e: &Evaluation| {
+            e.gamma.len() == gamma.len()
+                && e.gamma
+                    .iter()
+                    .zip(gamma)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        };
+        if let Ok(last) = self.last.lock()
+            && let Some(e) = last.as_ref().filter(|e| same(e))
+        {
+            return Ok(e.clone());
+        }
+        let beta = self.unscale(gamma);
+        let data = self.data;
+        let p = gamma.len();
+        let distinct = self.distinct.as_ref();
+        let n = distinct.map_or(data.rows.len(), |d| d.representative.len());
+        let event = |k: usize| distinct.map_or(k, |d| d.representative[k]);
+        // Element-wise terms in parallel (the exponentials are the cost), sums sequential in
+        // event order: the same values at any thread count, and the same as the serial loops.
+        let mut guard = self
+            .scratch
+            .lock()
+            .map_err(|_| ArgminError::msg("logistic scratch buffer poisoned"))?;
+        let (ll_terms, g_terms) = &mut *guard;
+        ll_terms.resize(n, 0.0);
+        g_terms.resize(n * p, 0.0);
+        const CHUNK: usize = 4096;
+        ll_terms
+            .par_chunks_mut(CHUNK)
+            .zip(g_terms.par_chunks_mut(CHUNK * p))
+            .enumerate()
+            .for_each(|(c, (lt, gt))| {
+                for (k, (l, gk)) in lt.iter_mut().zip(gt.chunks_mut(p)).enumerate() {
+                    let i = event(c * CHUNK + k);
+                    let eta = data.linear_predictor(i, &beta);
+                    let (ll, p_i) = log_likelihood_and_probability(eta, data.outcome[i]);
+                    *l = data.weight[i] * ll;
+                    let resid = p_i - f64::from(u8::from(data.outcome[i]));
+                    for (j, (x, t)) in data.rows[i].iter().zip(gk.iter_mut()).enumerate() {
+                        *t = data.weight[i] * resid * x / self.scale[j];
+                    }
+                }
+            });
+        // As LogisticData::log_likelihood: Σ wᵢ·ℓᵢ in event order.
+        let mut g = vec![0.0; p];
+        let ll: f64 = match &self.distinct {
+            Some(d) => {
+                for &u in &d.of_event {
+                    let u = u as usize;
+                    for (acc, v) in g.iter_mut().zip(&g_terms[u * p..(u + 1) * p]) {
+                        *acc += v;
+                    }
+                }
+                d.of_event.iter().map(|&u| ll_terms[u as usize]).sum()
+            }
+            None => {
+                for gi in g_terms.chunks(p) {
+                    for (acc, v) in g.iter_mut().zip(gi) {
+                        *acc += v;
+                    }
+                }
+                ll_terms.iter().copied().sum()
+            }
+        };
+        drop(guard);
+        let e = Evaluation {
+            gamma: gamma.to_vec(),
+            cost: -ll / self.total_weight,
+            gradient: g.into_iter().map(|v| v / self.total_weight).collect(),
+        };
+        if let Ok(mut last) = self.last.lock() {
+            *last = Some(e.clone());
+        }
+        Ok(e)
     }
 }
 
@@ -188,10 +375,7 @@ impl CostFunction for NegLogLik<'_> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, gamma: &Vec<f64>) -> Result<f64, ArgminError> {
-        if gamma.iter().any(|g| !g.is_finite()) {
-            return Err(ArgminError::msg("non-finite parameter in line search"));
-        }
-        Ok(-self.data.log_likelihood(&self.unscale(gamma)) / self.total_weight)
+        Ok(self.evaluate(gamma)?.cost)
     }
 }
 
@@ -199,19 +383,7 @@ impl Gradient for NegLogLik<'_> {
     type Param = Vec<f64>;
     type Gradient = Vec<f64>;
     fn gradient(&self, gamma: &Vec<f64>) -> Result<Vec<f64>, ArgminError> {
-        if gamma.iter().any(|g| !g.is_finite()) {
-            return Err(ArgminError::msg("non-finite parameter in line search"));
-        }
-        let beta = self.unscale(gamma);
-        let mut g = vec![0.0; gamma.len()];
-        for (i, row) in self.data.rows.iter().enumerate() {
-            let resid = sigmoid(self.data.linear_predictor(i, &beta))
-                - f64::from(u8::from(self.data.outcome[i]));
-            for (j, x) in row.iter().enumerate() {
-                g[j] += self.data.weight[i] * resid * x / self.scale[j];
-            }
-        }
-        let g: Vec<f64> = g.into_iter().map(|v| v / self.total_weight).collect();
+        let g = self.evaluate(gamma)?.gradient;
         let norm = g.iter().map(|v| v * v).sum::<f64>().sqrt();
         if let Ok(mut best) = self.best.lock()
             && best.as_ref().is_none_or(|(n, _)| norm < *n)
@@ -250,12 +422,7 @@ fn finish(
                 .collect()
         })
     };
-    let problem = NegLogLik {
-        data,
-        scale: scale.to_vec(),
-        total_weight: w,
-        best: Arc::new(Mutex::new(None)),
-    };
+    let problem = NegLogLik::new(data, scale.to_vec(), Arc::new(Mutex::new(None)), false);
     let gamma: Vec<f64> = beta.iter().zip(scale).map(|(b, s)| b * s).collect();
     let gradient_norm = problem
         .gradient(&gamma)
@@ -324,12 +491,7 @@ pub fn fit_bfgs(
         None => vec![0.0; p],
     };
     let best = Arc::new(Mutex::new(None));
-    let problem = NegLogLik {
-        data,
-        scale: scale.clone(),
-        total_weight: data.total_weight(),
-        best: Arc::clone(&best),
-    };
+    let problem = NegLogLik::new(data, scale.clone(), Arc::clone(&best), true);
     let identity: Vec<Vec<f64>> = (0..p)
         .map(|a| (0..p).map(|b| f64::from(u8::from(a == b))).collect())
         .collect();
@@ -521,6 +683,79 @@ mod tests {
             fit_irls(&d, 50),
             Err(StatsError::NotConverged { .. }) | Err(StatsError::SingularInformation)
         ));
+    }
+
+    #[test]
+    fn one_pass_evaluation_is_bit_identical_to_the_formulas() {
+        // 12 000 events on 300 lengths with 1/N weights: shared terms (Distinct) are used.
+        let mut d = LogisticData {
+            rows: vec![],
+            outcome: vec![],
+            weight: vec![],
+        };
+        for i in 0..12_000usize {
+            let l = 40.0 + (i % 300) as f64 * 1.7 - 290.0;
+            d.rows.push(vec![1.0, l]);
+            d.outcome
+                .push((i * 7919) % 100 < 50 + (l / 6.0) as usize % 50);
+            d.weight.push(1.0 / (1 + i % 3) as f64);
+        }
+        let scale = column_scales(&d, 2);
+        let shared = NegLogLik::new(&d, scale.clone(), Arc::new(Mutex::new(None)), true);
+        assert!(
+            shared
+                .distinct
+                .as_ref()
+                .is_some_and(|x| x.representative.len() <= 1800)
+        );
+        let per_event = NegLogLik::new(&d, scale.clone(), Arc::new(Mutex::new(None)), false);
+        assert!(per_event.distinct.is_none());
+        for gamma in [[0.0, 0.0], [0.3, 1.7], [-0.2, 3.9]] {
+            let (a, b) = (
+                shared.evaluate(&gamma).unwrap(),
+                per_event.evaluate(&gamma).unwrap(),
+            );
+            let beta = shared.unscale(&gamma);
+            let want = -d.log_likelihood(&beta) / d.total_weight();
+            assert_eq!(a.cost.to_bits(), want.to_bits());
+            assert_eq!(b.cost.to_bits(), want.to_bits());
+            // The gradient formula, serially, event by event.
+            let mut g = [0.0; 2];
+            for (i, row) in d.rows.iter().enumerate() {
+                let resid =
+                    sigmoid(d.linear_predictor(i, &beta)) - f64::from(u8::from(d.outcome[i]));
+                for (j, x) in row.iter().enumerate() {
+                    g[j] += d.weight[i] * resid * x / scale[j];
+                }
+            }
+            for (j, gj) in g.iter().enumerate() {
+                let want = gj / d.total_weight();
+                assert_eq!(a.gradient[j].to_bits(), want.to_bits());
+                assert_eq!(b.gradient[j].to_bits(), want.to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn fused_terms_are_bit_identical_to_separate_ones() {
+        let etas = [
+            0.0, -0.0, 1e-300, -1e-300, 0.3, -0.3, 5.0, -5.0, 37.5, -37.5, 800.0, -800.0,
+        ];
+        for eta in etas
+            .into_iter()
+            .chain((0..2000).map(|k| (k as f64 - 1000.0) * 0.0137))
+        {
+            for y in [true, false] {
+                let (ll, p) = log_likelihood_and_probability(eta, y);
+                let want = if y {
+                    log_sigmoid(eta)
+                } else {
+                    log_sigmoid(-eta)
+                };
+                assert_eq!(ll.to_bits(), want.to_bits(), "eta {eta}, y {y}");
+                assert_eq!(p.to_bits(), sigmoid(eta).to_bits(), "eta {eta}");
+            }
+        }
     }
 
     #[test]

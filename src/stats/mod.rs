@@ -8,6 +8,7 @@ pub mod bootstrap;
 pub mod kruskal_wallis;
 pub mod linear_fit;
 pub mod logistic;
+pub mod logistic_cells;
 pub mod mann_whitney;
 pub mod multiple_testing;
 pub mod quantile;
