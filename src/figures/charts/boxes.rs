@@ -153,13 +153,16 @@ pub fn box_plot_with_pairs(
             0.06
         },
     );
-    // Bracket levels above the data: 9 % of the data span each, narrowest pair lowest.
+    // Bracket levels above the data, 10 % of the data span each, narrowest pair lowest; the
+    // annotation keeps its own band above the highest label.
     let mut order: Vec<&PairBracket> = brackets.iter().collect();
     order.sort_by_key(|b| b.left.abs_diff(b.right));
-    let level_step = 0.09 * (ys.1 - ys.0).max(f64::MIN_POSITIVE);
-    let data_top = ys.1 + 0.03 * (ys.1 - ys.0);
+    let data_span = (ys.1 - ys.0).max(f64::MIN_POSITIVE);
+    let level_step = 0.10 * data_span;
+    let data_top = ys.1 + 0.03 * data_span;
     if !order.is_empty() {
-        yr.end += order.len() as f64 * level_step;
+        let annotation_band = if spec.annotation.is_some() { 0.18 } else { 0.0 };
+        yr.end = data_top + (order.len() as f64 + 0.4) * level_step + annotation_band * data_span;
     }
     render(spec.size, |root| {
         let mut chart = super::common::builder(root)
