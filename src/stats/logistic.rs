@@ -230,24 +230,30 @@ impl Distinct {
         if n < DISTINCT_MIN_EVENTS || u32::try_from(n).is_err() {
             return None;
         }
-        // One flat buffer of keys (row bits, outcome, weight bits), looked up by slice.
-        let p = data.rows.first().map_or(0, Vec::len);
-        let stride = p + 2;
-        let mut keys = Vec::with_capacity(n * stride);
-        for i in 0..n {
-            keys.extend(data.rows[i].iter().map(|x| x.to_bits()));
-            keys.push(u64::from(data.outcome[i]));
-            keys.push(data.weight[i].to_bits());
-        }
-        let mut index: HashMap<&[u64], u32> = HashMap::with_capacity(n / 4);
+        // Keys (row bits, outcome, weight bits) are stored once per distinct triple; the scan
+        // gives up as soon as more than half the events are distinct (then nothing is shared
+        // and the per-event loop is as fast). Either way the sums are the same.
+        let mut index: HashMap<Vec<u64>, u32> = HashMap::new();
         let mut representative = Vec::new();
         let mut of_event = Vec::with_capacity(n);
-        for (i, key) in keys.chunks(stride).enumerate() {
-            let next = representative.len() as u32;
-            let id = *index.entry(key).or_insert(next);
-            if id == next {
-                representative.push(i);
-            }
+        let mut key: Vec<u64> = Vec::new();
+        for i in 0..n {
+            key.clear();
+            key.extend(data.rows[i].iter().map(|x| x.to_bits()));
+            key.push(u64::from(data.outcome[i]));
+            key.push(data.weight[i].to_bits());
+            let id = match index.get(key.as_slice()) {
+                Some(&id) => id,
+                None => {
+                    if representative.len() >= n / 2 {
+                        return None;
+                    }
+                    let id = representative.len() as u32;
+                    index.insert(key.clone(), id);
+                    representative.push(i);
+                    id
+                }
+            };
             of_event.push(id);
         }
         (representative.len() <= n / 2).then_some(Self {
