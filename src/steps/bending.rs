@@ -1,5 +1,6 @@
 //! Steps `bending_moduli` (per species: B from three-point bending, figures 2a, 2b, S1b–d) and
-//! `bending_comparison` (the two-sample test the paper reports as p = 6.87e-3).
+//! `bending_comparison` (the two-sample test the paper reports as p = 6.87e-3; with more species
+//! also Kruskal–Wallis over all and every pair with Holm-adjusted p-values).
 
 use serde::{Deserialize, Serialize};
 
@@ -73,7 +74,8 @@ pub struct Comparison;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ComparisonParams {
-    /// The two species compared; default: the first two of the manifest.
+    /// The two species of the headline test; default: the first two of the manifest. Every
+    /// species enters the all-species tests whatever this says.
     #[serde(default)]
     pub species: Option<[String; 2]>,
 }
@@ -82,7 +84,8 @@ impl StepKind for Comparison {
     type Params = ComparisonParams;
     type Output = BendingComparison;
     const NAME: &'static str = "bending_comparison";
-    const VERSION: u32 = 1;
+    // 2: all-species tests (Kruskal–Wallis, Holm-adjusted pairs).
+    const VERSION: u32 = 2;
 
     fn run(p: &ComparisonParams, ctx: &StepContext) -> Result<StepOutput<BendingComparison>> {
         let all = ctx.inputs::<BendingModuli>("bending")?;
@@ -105,11 +108,45 @@ impl StepKind for Comparison {
                 ));
             }
         };
-        let c = compare_bending_moduli(&a.species, &a.bending, &b.species, &b.bending)
+        let every: Vec<(&str, &SpeciesBending)> =
+            all.iter().map(|(s, o)| (s.as_str(), &o.bending)).collect();
+        let c = compare_bending_moduli(&a.species, &a.bending, &b.species, &b.bending, &every)
             .map_err(errors::analysis)?;
-        Ok(StepOutput::new(c.clone())
+        let pairs: Vec<PairwiseResult> = c
+            .all_species
+            .pairwise
+            .iter()
+            .map(|p| PairwiseResult {
+                a: p.a.clone(),
+                b: p.b.clone(),
+                p_value: p.p_value,
+                p_holm: p.p_holm,
+            })
+            .collect();
+        let mut out = StepOutput::new(c.clone())
             .result(keys::BENDING_COMPARISON_P_VALUE, c.p_value)
             .result(keys::BENDING_COMPARISON_TEST, &c.test)
-            .result(keys::BENDING_COMPARISON_WELCH_P_VALUE, c.welch_p_value))
+            .result(keys::BENDING_COMPARISON_WELCH_P_VALUE, c.welch_p_value)
+            .result(keys::BENDING_COMPARISON_PAIRWISE, pairs);
+        if let (Some(kw), Some(test)) = (
+            &c.all_species.kruskal_wallis,
+            c.all_species.kruskal_wallis_test(),
+        ) {
+            out = out
+                .result(keys::BENDING_KRUSKAL_WALLIS_STATISTIC, kw.statistic)
+                .result(keys::BENDING_KRUSKAL_WALLIS_P_VALUE, kw.p_value)
+                .result(keys::BENDING_KRUSKAL_WALLIS_DF, kw.df)
+                .result(keys::BENDING_KRUSKAL_WALLIS_TEST, test);
+        }
+        Ok(out)
     }
+}
+
+/// One element of `comparison.bending_modulus.pairwise` in results.json.
+#[derive(Debug, Clone, Serialize)]
+struct PairwiseResult {
+    a: String,
+    b: String,
+    p_value: f64,
+    p_holm: f64,
 }

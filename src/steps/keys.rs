@@ -121,6 +121,14 @@ pub const PIPETTE_K_SE: &str = "calibration.pipette_k_nN_per_um.se";
 pub const BENDING_COMPARISON_P_VALUE: &str = "comparison.bending_modulus.p_value";
 pub const BENDING_COMPARISON_TEST: &str = "comparison.bending_modulus.test";
 pub const BENDING_COMPARISON_WELCH_P_VALUE: &str = "comparison.bending_modulus.welch_p_value";
+/// Every pair of species: `[{a, b, p_value, p_holm}]` (Mann–Whitney, Holm-adjusted).
+pub const BENDING_COMPARISON_PAIRWISE: &str = "comparison.bending_modulus.pairwise";
+/// Kruskal–Wallis over all species (three or more).
+pub const BENDING_KRUSKAL_WALLIS_STATISTIC: &str =
+    "comparison.bending_modulus.kruskal_wallis.statistic";
+pub const BENDING_KRUSKAL_WALLIS_P_VALUE: &str = "comparison.bending_modulus.kruskal_wallis.p_value";
+pub const BENDING_KRUSKAL_WALLIS_DF: &str = "comparison.bending_modulus.kruskal_wallis.df";
+pub const BENDING_KRUSKAL_WALLIS_TEST: &str = "comparison.bending_modulus.kruskal_wallis.test";
 
 pub const BEAD_CHAIN_ANALYTIC_LC: &str = "simulation.bead_chain.analytic_lc_sigma";
 pub const BEAD_CHAIN_THRESHOLD_LC: &str = "simulation.bead_chain.threshold_lc_sigma";
