@@ -349,8 +349,8 @@ fn jobs_one_and_two_give_byte_identical_artifacts() {
     let b = entries(&p2.path().join(".buckle/cache"));
     assert_eq!(
         a.len(),
-        6 * 2 + 2,
-        "record + manifest per entry, plus two tables"
+        6 * 3 + 2,
+        "summary + record + manifest per entry, plus two tables"
     );
     assert_eq!(a, b);
 }

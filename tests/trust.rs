@@ -183,7 +183,7 @@ fn a_renamed_step_draws_its_own_random_numbers() {
             .expect("entry"),
         )
         .expect("json");
-        entry["record"]["analysis"]["bootstrap"]["median_um"].clone()
+        entry["analysis"]["bootstrap"]["median_um"].clone()
     };
     logistic_only(p.path(), "logistic");
     let o = run(&buckle_bin(), p.path(), &["run"]);

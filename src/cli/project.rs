@@ -1,8 +1,6 @@
 //! Locating a project (workflow file, data, cache, reports) and binding it to an [`Engine`].
 
-use std::any::Any;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use serde::Deserialize;
 
@@ -91,18 +89,19 @@ impl Project {
         let spec = Spec::parse(&file, &text, &registry)?;
         self.data_dir = self.root.join(&spec.data);
         let species = species_ids(&self.data_dir)?;
-        let env: Arc<dyn Any + Send + Sync> = match bind {
-            Bind::Graph => Arc::new(()),
-            // plan validates exactly as run does: the same errors, exit 2
-            Bind::Plan | Bind::Run => (app.environment)(&self.data_dir)?,
+        let loader = match bind {
+            Bind::Graph => None,
+            Bind::Plan | Bind::Run => Some(app.environment),
         };
-        let mut engine = Engine::new(
+        // plan validates exactly as run does (in `Engine::lazy`): the same errors, exit 2,
+        // skipped for data that validated before, unchanged, with the same code
+        let mut engine = Engine::lazy(
             registry,
             spec,
             &species,
             self.cache_dir.clone(),
             self.data_dir.clone(),
-            env,
+            loader,
         )?
         .holding(lock);
         for s in &common.sets {

@@ -79,7 +79,7 @@ pub fn file_text(ctx: &StepContext, rel: &str) -> Result<Option<String>> {
 /// The dataset an engine was bound to (for the report, outside any step).
 pub fn dataset_of(engine: &crate::workflow::Engine) -> Result<&Dataset> {
     engine
-        .env
+        .env()?
         .downcast_ref::<Dataset>()
         .ok_or_else(|| Error::failed("the run's environment is not the paper's dataset"))
 }

@@ -126,7 +126,8 @@ pub const BENDING_COMPARISON_PAIRWISE: &str = "comparison.bending_modulus.pairwi
 /// Kruskal–Wallis over all species (three or more).
 pub const BENDING_KRUSKAL_WALLIS_STATISTIC: &str =
     "comparison.bending_modulus.kruskal_wallis.statistic";
-pub const BENDING_KRUSKAL_WALLIS_P_VALUE: &str = "comparison.bending_modulus.kruskal_wallis.p_value";
+pub const BENDING_KRUSKAL_WALLIS_P_VALUE: &str =
+    "comparison.bending_modulus.kruskal_wallis.p_value";
 pub const BENDING_KRUSKAL_WALLIS_DF: &str = "comparison.bending_modulus.kruskal_wallis.df";
 pub const BENDING_KRUSKAL_WALLIS_TEST: &str = "comparison.bending_modulus.kruskal_wallis.test";
 

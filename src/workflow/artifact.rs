@@ -32,11 +32,21 @@ pub struct Measurements {
     pub values: BTreeMap<String, Value>,
 }
 
-/// The JSON part of an artifact, as written to `record.json`.
-#[derive(Serialize, Deserialize)]
-pub(crate) struct RecordFile {
+/// The small part of an artifact, written to `summary.json` beside the record: what
+/// `results.json` and the report's notes need, without decoding the (possibly large) record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
     pub kind: String,
-    pub record: Value,
     pub results: BTreeMap<String, Value>,
     pub notes: Vec<String>,
+}
+
+impl Artifact {
+    pub fn summary(&self) -> Summary {
+        Summary {
+            kind: self.kind.clone(),
+            results: self.results.clone(),
+            notes: self.notes.clone(),
+        }
+    }
 }

@@ -2,7 +2,8 @@
 //!
 //! Layout:
 //! ```text
-//! entries/<key>/record.json       the artifact's JSON (record, results, notes)
+//! entries/<key>/summary.json      the artifact's kind, results and notes (small)
+//! entries/<key>/record.json       the artifact's typed output as JSON
 //! entries/<key>/<table>.parquet   its tables
 //! entries/<key>/MANIFEST.json     BLAKE3 of every file above; written last
 //! state/<instance>.json           key parts of the instance's latest entry (for `plan`)
@@ -22,10 +23,16 @@ use std::path::{Path, PathBuf};
 
 use polars::prelude::{ParquetReader, ParquetWriter, SerReader};
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
-use super::artifact::{Artifact, Measurements, RecordFile};
+use super::artifact::{Artifact, Measurements, Summary};
 use super::key::{KeyParts, hash_hex};
 use crate::error::{Error, Result};
+
+/// The kind, results and notes of an entry (small; read without the record).
+const SUMMARY_FILE: &str = "summary.json";
+/// The step's typed output as JSON.
+const RECORD_FILE: &str = "record.json";
 
 #[derive(Serialize, Deserialize)]
 struct Manifest {
@@ -123,34 +130,58 @@ impl Cache {
         self.entry_dir(key).join("MANIFEST.json").is_file()
     }
 
-    /// Load and verify an entry.
-    pub fn load(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
-        let dir = self.entry_dir(key);
-        let manifest_bytes = fs::read(dir.join("MANIFEST.json")).map_err(|_| LoadError::Missing)?;
-        let manifest: Manifest = serde_json::from_slice(&manifest_bytes)
+    /// The entry's manifest (file → checksum), checked to name `key`.
+    fn manifest(&self, key: &str) -> std::result::Result<Manifest, LoadError> {
+        let bytes =
+            fs::read(self.entry_dir(key).join("MANIFEST.json")).map_err(|_| LoadError::Missing)?;
+        let manifest: Manifest = serde_json::from_slice(&bytes)
             .map_err(|e| LoadError::Corrupt(format!("manifest unreadable: {e}")))?;
         if manifest.key != key {
             return Err(LoadError::Corrupt("manifest names another key".into()));
         }
-        let mut bytes_of = BTreeMap::new();
-        for (name, want) in &manifest.files {
-            let bytes =
-                fs::read(dir.join(name)).map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
-            if &hash_hex(&bytes) != want {
-                return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
-            }
-            bytes_of.insert(name.clone(), bytes);
+        Ok(manifest)
+    }
+
+    /// One file of entry `key`, verified against the manifest.
+    fn verified(
+        &self,
+        key: &str,
+        manifest: &Manifest,
+        name: &str,
+    ) -> std::result::Result<Vec<u8>, LoadError> {
+        let want = manifest
+            .files
+            .get(name)
+            .ok_or_else(|| LoadError::Corrupt(format!("{name} missing from the manifest")))?;
+        let bytes = fs::read(self.entry_dir(key).join(name))
+            .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
+        if &hash_hex(&bytes) != want {
+            return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
         }
-        let record: RecordFile = bytes_of
-            .get("record.json")
-            .ok_or_else(|| LoadError::Corrupt("record.json missing".into()))
-            .and_then(|b| {
-                serde_json::from_slice(b)
-                    .map_err(|e| LoadError::Corrupt(format!("record.json: {e}")))
-            })?;
+        Ok(bytes)
+    }
+
+    /// The small part of an entry (kind, results, notes), verified, without its record or
+    /// tables: what results.json and the report's notes need.
+    pub fn summary(&self, key: &str) -> std::result::Result<Summary, LoadError> {
+        let manifest = self.manifest(key)?;
+        let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
+        serde_json::from_slice(&bytes)
+            .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))
+    }
+
+    /// Load and verify a whole entry.
+    pub fn load(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
+        let manifest = self.manifest(key)?;
+        let summary: Summary =
+            serde_json::from_slice(&self.verified(key, &manifest, SUMMARY_FILE)?)
+                .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))?;
+        let record: Value = serde_json::from_slice(&self.verified(key, &manifest, RECORD_FILE)?)
+            .map_err(|e| LoadError::Corrupt(format!("{RECORD_FILE}: {e}")))?;
         let mut tables = BTreeMap::new();
-        for (name, bytes) in bytes_of {
+        for name in manifest.files.keys() {
             if let Some(table) = name.strip_suffix(".parquet") {
+                let bytes = self.verified(key, &manifest, name)?;
                 let df = ParquetReader::new(Cursor::new(bytes))
                     .finish()
                     .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
@@ -158,11 +189,11 @@ impl Cache {
             }
         }
         Ok(Artifact {
-            kind: record.kind,
-            record: record.record,
-            results: record.results,
+            kind: summary.kind,
+            record,
+            results: summary.results,
             tables,
-            notes: record.notes,
+            notes: summary.notes,
             measurements: self.measurements(key),
         })
     }
@@ -194,15 +225,14 @@ impl Cache {
             .tempdir_in(self.root.join("tmp"))?;
         let tmp = staging.path();
         let mut files = BTreeMap::new();
-        let record = RecordFile {
-            kind: artifact.kind.clone(),
-            record: artifact.record.clone(),
-            results: artifact.results.clone(),
-            notes: artifact.notes.clone(),
-        };
-        let record_bytes = serde_json::to_vec(&record).map_err(|e| Error::failed(e.to_string()))?;
-        write_synced(&tmp.join("record.json"), &record_bytes)?;
-        files.insert("record.json".to_string(), hash_hex(&record_bytes));
+        for (name, bytes) in [
+            (SUMMARY_FILE, serde_json::to_vec(&artifact.summary())),
+            (RECORD_FILE, serde_json::to_vec(&artifact.record)),
+        ] {
+            let bytes = bytes.map_err(|e| Error::failed(e.to_string()))?;
+            write_synced(&tmp.join(name), &bytes)?;
+            files.insert(name.to_string(), hash_hex(&bytes));
+        }
         for (name, df) in &artifact.tables {
             if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                 return Err(Error::failed(format!(

@@ -4,15 +4,59 @@
 
 use std::any::Any;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::PathBuf;
-use std::sync::Arc;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 use super::cache::{Cache, CacheLock};
+use super::code;
 use super::graph::Graph;
 use super::kind::{self, Registry};
 use super::plan::{self, PlanRow};
 use super::spec::Spec;
+use super::stat_cache::StatCache;
 use crate::error::{Error, Result};
+
+/// What steps read beyond their inputs (the app's validated dataset), by downcast.
+pub type Env = Arc<dyn Any + Send + Sync>;
+/// Loads (and validates) the environment from the data folder.
+pub type EnvLoader = fn(&Path) -> Result<Env>;
+
+/// BLAKE3 over every file under `data_dir` (relative path and content hash, by the stat
+/// cache), the source fingerprint and the toolchain: equal means the data validated before
+/// are the same data, read by the same code.
+fn data_fingerprint(data_dir: &Path, cache: &Cache) -> Result<String> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+        for e in std::fs::read_dir(dir)? {
+            let p = e?.path();
+            if p.is_dir() {
+                walk(&p, out)?;
+            } else {
+                out.push(p);
+            }
+        }
+        Ok(())
+    }
+    let mut files = Vec::new();
+    if data_dir.is_dir() {
+        walk(data_dir, &mut files)
+            .map_err(|e| Error::input(format!("{}: {e}", data_dir.display())))?;
+    }
+    files.sort();
+    let mut stat = StatCache::open(cache.root().join("stat.json"));
+    let mut h = blake3::Hasher::new();
+    h.update(code::source_fingerprint().as_bytes());
+    h.update(code::toolchain().as_bytes());
+    for f in &files {
+        let hash = stat
+            .hash(f)
+            .map_err(|e| Error::input(format!("{}: {e}", f.display())))?
+            .unwrap_or_default();
+        let rel = f.strip_prefix(data_dir).unwrap_or(f);
+        h.update(format!("{}\0{hash}\n", rel.display()).as_bytes());
+    }
+    stat.save();
+    Ok(h.finalize().to_hex().to_string())
+}
 
 /// A parsed workflow bound to its species, cache and environment.
 pub struct Engine {
@@ -21,8 +65,10 @@ pub struct Engine {
     pub graph: Graph,
     pub cache: Cache,
     pub data_dir: PathBuf,
-    /// What steps may read beyond their inputs (the validated dataset), by downcast.
-    pub env: Arc<dyn Any + Send + Sync>,
+    /// What steps may read beyond their inputs (the validated dataset), by downcast: given,
+    /// or loaded on first need by `loader` (a run with nothing to compute never loads it).
+    env: OnceLock<Env>,
+    loader: Option<EnvLoader>,
     forced: BTreeSet<usize>,
     /// `--set` overrides as applied, `STEP.PARAM` → value: inputs, so they are recorded in
     /// the run record, the report and results.json (`provenance.overrides`).
@@ -33,28 +79,85 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// Bind `spec` to the manifest's `species`, the cache at `cache_dir` and `data_dir`.
+    /// Bind `spec` to the manifest's `species`, the cache at `cache_dir` and `data_dir`, with
+    /// the environment `env`.
     pub fn new(
         registry: Registry,
         spec: Spec,
         species: &[String],
         cache_dir: PathBuf,
         data_dir: PathBuf,
-        env: Arc<dyn Any + Send + Sync>,
+        env: Env,
     ) -> Result<Engine> {
-        let graph = Graph::build(&spec, species)?;
+        let engine = Engine::lazy(registry, spec, species, cache_dir, data_dir, None)?;
+        let _ = engine.env.set(env);
+        Ok(engine)
+    }
+
+    /// As [`Engine::new`], the environment loaded from `data_dir` by `loader` when first
+    /// needed (see [`Engine::validate_data`] for checking the data up front).
+    pub fn lazy(
+        registry: Registry,
+        spec: Spec,
+        species: &[String],
+        cache_dir: PathBuf,
+        data_dir: PathBuf,
+        loader: Option<EnvLoader>,
+    ) -> Result<Engine> {
         let cache = Cache::open(cache_dir)?;
-        Ok(Engine {
+        let engine = Engine {
             registry,
+            graph: Graph::default(),
             spec,
-            graph,
             cache,
             data_dir,
-            env,
+            env: OnceLock::new(),
+            loader,
             forced: BTreeSet::new(),
             overrides: BTreeMap::new(),
             lock: None,
-        })
+        };
+        // Invalid data are the more basic error: they are named before the workflow's graph
+        // (which may need a species the data lack) is checked.
+        engine.validate_data()?;
+        let graph = Graph::build(&engine.spec, species)?;
+        Ok(Engine { graph, ..engine })
+    }
+
+    /// The environment, loading it if need be.
+    pub fn env(&self) -> Result<&Env> {
+        if let Some(e) = self.env.get() {
+            return Ok(e);
+        }
+        let loaded = match self.loader {
+            Some(load) => load(&self.data_dir)?,
+            None => Arc::new(()),
+        };
+        let _ = self.env.set(loaded);
+        self.env
+            .get()
+            .ok_or_else(|| Error::failed("the environment could not be kept"))
+    }
+
+    /// Refuse invalid data (exit 2, as a run would; done when the engine is bound), but only load and validate them when
+    /// their content or the code changed since they last validated: the files' hashes come
+    /// from the stat cache, and a marker per (data content, source fingerprint) records a
+    /// pass. Returns whether the data were validated this time.
+    pub fn validate_data(&self) -> Result<bool> {
+        if self.loader.is_none() || self.env.get().is_some() {
+            return Ok(false);
+        }
+        let marker = self
+            .cache
+            .root()
+            .join("validated")
+            .join(data_fingerprint(&self.data_dir, &self.cache)?);
+        if marker.is_file() {
+            return Ok(false);
+        }
+        self.env()?;
+        let _ = super::cache::atomic_write(&marker, b"valid\n");
+        Ok(true)
     }
 
     /// Keep `lock` for the engine's lifetime: runs then do not take it again.

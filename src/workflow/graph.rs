@@ -18,7 +18,7 @@ pub struct Instance {
 }
 
 /// All instances in a topological order (every instance after the ones it needs).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Graph {
     pub instances: Vec<Instance>,
     pub index: BTreeMap<String, usize>,

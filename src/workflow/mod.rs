@@ -28,9 +28,10 @@ pub mod scheduler;
 pub mod seed;
 pub mod slurm;
 pub mod spec;
+pub mod stat_cache;
 
 pub use app::{App, RunView};
-pub use artifact::{Artifact, Measurements, Table};
+pub use artifact::{Artifact, Measurements, Summary, Table};
 pub use cache::Cache;
 pub use context::StepContext;
 pub use engine::Engine;

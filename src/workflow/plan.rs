@@ -12,6 +12,7 @@ use super::key::{KeyParts, hash_hex};
 use super::kind::Registry;
 use super::seed::step_seed;
 use super::spec::Spec;
+use super::stat_cache::StatCache;
 use crate::error::{Error, Result};
 
 /// `fresh` (cached), `stale` (inputs changed since the last run), `missing` (never run).
@@ -42,16 +43,16 @@ pub fn data_hash(
     data_dir: &Path,
     rel: &str,
     memo: &mut BTreeMap<String, String>,
+    stat: &mut StatCache,
 ) -> Result<String> {
     if let Some(h) = memo.get(rel) {
         return Ok(h.clone());
     }
     let path = data_dir.join(rel);
-    let h = match std::fs::read(&path) {
-        Ok(bytes) => hash_hex(&bytes),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "absent".to_string(),
-        Err(e) => return Err(Error::input(format!("{}: {e}", path.display()))),
-    };
+    let h = stat
+        .hash(&path)
+        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?
+        .unwrap_or_else(|| "absent".to_string());
     memo.insert(rel.to_string(), h.clone());
     Ok(h)
 }
@@ -69,6 +70,7 @@ pub fn plan(
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
     let mut code_of: BTreeMap<&str, BTreeMap<String, String>> = BTreeMap::new();
     let mut memo = BTreeMap::new();
+    let mut stat = StatCache::open(cache.root().join("stat.json"));
     let mut rows = Vec::with_capacity(closure.len());
     for &i in closure {
         let inst = &graph.instances[i];
@@ -82,7 +84,7 @@ pub fn plan(
         })?;
         let mut data = BTreeMap::new();
         for rel in kind.reads(&step.params, inst.species.as_deref()) {
-            let h = data_hash(data_dir, &rel, &mut memo)?;
+            let h = data_hash(data_dir, &rel, &mut memo, &mut stat)?;
             data.insert(rel, h);
         }
         let inputs = inst
@@ -131,5 +133,6 @@ pub fn plan(
             key,
         });
     }
+    stat.save();
     Ok(rows)
 }

@@ -16,7 +16,7 @@ use super::artifact::Artifact;
 use super::cache::Cache;
 use super::context::StepContext;
 use super::cputime;
-use super::engine::Engine;
+use super::engine::{Engine, Env};
 use super::executor::{Execution, Executor};
 use super::key::KeyParts;
 use super::kind::DynKind;
@@ -78,6 +78,17 @@ pub fn execute(
         blocked: BTreeSet::new(),
         progress: Progress::new(to_run.len()),
     };
+    if to_run.is_empty() {
+        return run.exec;
+    }
+    // the environment (the dataset) is loaded only now that something is to be computed
+    let env = match engine.env() {
+        Ok(e) => e.clone(),
+        Err(e) => {
+            run.exec.errors.push(e);
+            return run.exec;
+        }
+    };
     let (tx, rx) = mpsc::channel::<Done>();
     // Steps run on plain threads, at most `jobs` at once, each with a rayon pool of its own
     // (`Job::compute`): a rayon worker waiting on another pool would steal unrelated steps'
@@ -90,7 +101,7 @@ pub fn execute(
                     break;
                 }
                 run.started.insert(i);
-                if let Some(job) = run.job(i) {
+                if let Some(job) = run.job(i, env.clone()) {
                     running += 1;
                     run.progress.start(&job.ctx.instance);
                     let tx = tx.clone();
@@ -219,7 +230,7 @@ impl Coordinator<'_> {
     }
 
     /// The job of instance `i`: its kind, params, context (seed, declared reads, inputs).
-    fn job(&self, i: usize) -> Option<Job> {
+    fn job(&self, i: usize, env: Env) -> Option<Job> {
         let (spec, graph) = (&self.engine.spec, &self.engine.graph);
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
@@ -239,7 +250,7 @@ impl Coordinator<'_> {
                     )
                 })
                 .collect(),
-            self.engine.env.clone(),
+            env,
         );
         let row = self.row_of.get(&i);
         Some(Job {
