@@ -1,5 +1,6 @@
 # The pipeline of Kurjahn et al., "Quantifying gliding forces of filamentous cyanobacteria by
-# self-buckling", declared. Kinds are Rust types in src/pipeline/; `buckle dag` draws the graph.
+# self-buckling", declared. Kinds are Rust types in src/steps/ and src/panels/ (registered in
+# src/paper.rs); `buckle dag` draws the graph.
 # `per: species` fans a step out over the species of data/manifest.yaml.
 seed: 1
 data: data
@@ -76,12 +77,26 @@ steps:
     kind: bead_chain_accuracy
     needs: [critical_gamma]
 
-    # Methods, "Numerics and fitting": contours fitted against the profile library, giving f and
-  # η per event with the species median B (figures 4, S3); skipped where no contours.csv.
+  # Methods, "Image analysis of buckling events": the tracked events' micrographs — rendered
+  # from data/<id>/events_truth.json for the synthetic stand-in (cached, never committed);
+  # a species with real images in data/<id>/frames/ renders nothing ...
+  - id: frames
+    kind: render_frames
+    per: species
+  # ... and their sub-pixel midlines: the contour table of the fits (contours.csv where a
+  # species has no frames); scored against the generator's midlines where there are some.
+  - id: midlines
+    kind: midlines
+    per: species
+    needs: [frames]
+    params: {point_spacing_um: 2.0}
+
+  # Methods, "Numerics and fitting": contours fitted against the profile library, giving f and
+  # η per event with the species median B (figures 4, S3); skipped where no contours.
   - id: profile_fits
     kind: profile_fits
     per: species
-    needs: [kirchhoff_sweep, bending]
+    needs: [kirchhoff_sweep, bending, midlines]
     params: {bootstrap: 20}
 
   # Accuracy costs time: fit error against synthetic truth vs wall time over library density.
@@ -90,7 +105,7 @@ steps:
 
 # --- panels ---
   # One step per figure panel; the step id is the panel id, so `buckle run fig3b` computes only
-  # what panel 3b draws. Kinds are in src/pipeline/panels/ (one per paper figure).
+  # what panel 3b draws. Kinds are in src/panels/ (one per paper figure).
   - id: fig1a
     kind: fig1_panel
     needs: [critical_gamma, kirchhoff_sweep, logistic/kamptonema_animale]
@@ -146,7 +161,7 @@ steps:
 
   - id: fig4a
     kind: fig4_panel
-    needs: [profile_fits/oscillatoria_lutea]
+    needs: [profile_fits/oscillatoria_lutea, midlines/oscillatoria_lutea]
     params: {panel: 4a, species: [oscillatoria_lutea]}
   - id: fig4b
     kind: fig4_panel

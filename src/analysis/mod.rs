@@ -13,6 +13,7 @@ pub mod calibration;
 pub mod comparison;
 pub mod forces;
 pub mod input_checks;
+pub mod midline;
 pub mod units;
 pub mod velocity_logistic;
 

@@ -11,6 +11,7 @@
 pub mod csv;
 pub mod error;
 pub mod fetch;
+pub mod frames;
 pub mod hash;
 pub mod load;
 pub mod manifest;

@@ -19,6 +19,7 @@ pub mod check;
 pub mod compose;
 pub mod error;
 pub mod micrograph;
+pub mod raster;
 pub mod schematics;
 pub mod style;
 

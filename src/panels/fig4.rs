@@ -3,8 +3,7 @@
 //! the critical length distribution.
 
 use super::panel::{PanelOutput, PanelParams, fig, output, skipped, species, unknown};
-use crate::dataset::load::CONTOURS_FILE;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::figures::charts::{
     Axis, ContourFrame, ContourOverlay, LogLogScatter, Series, Zone, ZoneShade, ZonesScatter,
     contour_overlay, log_log_scatter, zones_scatter,
@@ -13,6 +12,7 @@ use crate::figures::compose::stack_vertical;
 use crate::figures::style::Size;
 use crate::steps::buckling::{BucklingLogistic, VelocityLogistic};
 use crate::steps::forces::ActiveForceStep;
+use crate::steps::frames::{Midlines, contour_rows};
 use crate::steps::profile_fits::{FittedEvent, ProfileFits};
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -25,18 +25,7 @@ impl StepKind for Fig4Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig4_panel";
-    const VERSION: u32 = 6;
-
-    fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
-        match p.panel.as_str() {
-            "4a" => p
-                .species
-                .iter()
-                .map(|s| format!("{s}/{CONTOURS_FILE}"))
-                .collect(),
-            _ => vec![],
-        }
-    }
+    const VERSION: u32 = 7;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {
@@ -75,11 +64,9 @@ fn fig4a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
     let Some(ev) = characteristic(&fits) else {
         return skipped(p, "fig4", format!("{} has no profile fits", sp.short));
     };
-    ctx.data_path(&format!("{}/{CONTOURS_FILE}", sp.id))?;
-    let rows = crate::steps::dataset(ctx)?
-        .species(&sp.id)
-        .and_then(|s| s.contours.as_ref())
-        .ok_or_else(|| Error::input(format!("figure 4a: {} has no {CONTOURS_FILE}", sp.id)))?;
+    let measured = ctx.input::<Midlines>(&format!("midlines/{}", sp.id))?;
+    let source = measured.source.clone();
+    let rows = contour_rows(&measured.events);
     let ov = &ev.fit.overlays;
     let n = ov.len();
     let picks: Vec<usize> = if n <= FRAMES {
@@ -118,10 +105,10 @@ fn fig4a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
         "fig4",
         format!(
             "Time series of a characteristic buckling event of {} (event {}, L = {:.0} µm), \
-             overlaying the contour from contours.csv (green) and the best fit of the Kirchhoff \
+             overlaying the contour (green, from {source}) and the best fit of the Kirchhoff \
              equation from the profile library (red): Γ = {:.0}, f = {:.2} nN/µm, \
-             η = {:.2} nN s/µm², rms distance {:.2} µm. The obstacle is not drawn (its position \
-             is not part of contours.csv).{}",
+             η = {:.2} nN s/µm², rms distance {:.2} µm; frames before the head came to rest \
+             ({}) and outlier frames ({}) were left out of the fit. The obstacle is not drawn.{}",
             sp.short,
             ev.fit.event,
             ev.fit.length_um,
@@ -129,9 +116,11 @@ fn fig4a(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
             ev.fit.active_force_nN_per_um,
             ev.fit.friction_nNs_per_um2,
             ev.fit.rms_distance_um,
+            ev.fit.trimming.before_rest.len(),
+            ev.fit.trimming.jumps.len() + ev.fit.trimming.residual_outliers.len(),
             if super::panel::synthetic(ctx)? {
-                " The contours are the synthetic stand-in's (simulated filaments with imaging \
-                 noise), not segmented micrographs."
+                " The contours are midlines extracted from the synthetic stand-in's micrographs, \
+                 rendered from bead-chain simulations of the event, not from the microscope."
             } else {
                 ""
             }

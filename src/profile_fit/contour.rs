@@ -100,16 +100,21 @@ pub(crate) struct PreparedFrame {
     pub w: Vec<f64>,
     /// Polyline length of the kept points (µm).
     pub contour_um: f64,
+    /// The frame shows only part of the filament: `s` is absolute arclength over L.
+    pub partial: bool,
 }
 
 /// Arclength positions come from the cumulative chord length of the measured polyline,
 /// normalised to its total, so head ↦ 0 and tail ↦ 1 whatever the small length bias of noisy
 /// chords; `keep` drops rejected outliers before the chords are summed, so an outlier does not
-/// shift the arclength of every point behind it.
+/// shift the arclength of every point behind it. With `partial_of = Some(L)` the frame shows
+/// only the head's part of a filament of length L (its tail out of frame): positions are the
+/// absolute arclength over L, ending below 1.
 pub(crate) fn prepare_frame(
     frame: &MeasuredFrame,
     offset: [f64; 2],
     keep: &[bool],
+    partial_of: Option<f64>,
 ) -> Option<PreparedFrame> {
     let index: Vec<usize> = (0..frame.points_um.len())
         .filter(|&j| keep.get(j).copied().unwrap_or(false))
@@ -134,7 +139,8 @@ pub(crate) fn prepare_frame(
     if acc <= 0.0 || !acc.is_finite() {
         return None;
     }
-    s.iter_mut().for_each(|x| *x /= acc);
+    let norm = partial_of.map_or(acc, |l| l.max(acc));
+    s.iter_mut().for_each(|x| *x /= norm);
     let m = s.len();
     let w = (0..m)
         .map(|j| {
@@ -151,6 +157,7 @@ pub(crate) fn prepare_frame(
         s,
         w,
         contour_um: acc,
+        partial: partial_of.is_some(),
     })
 }
 
@@ -200,7 +207,7 @@ mod tests {
             time_s: 0.0,
             points_um: (0..11).map(|i| [3.0 * i as f64, 0.0]).collect(),
         };
-        let p = prepare_frame(&f, [0.0, 0.0], &[true; 11]).unwrap();
+        let p = prepare_frame(&f, [0.0, 0.0], &[true; 11], None).unwrap();
         assert!((p.contour_um - 30.0).abs() < 1e-12);
         assert!((p.s[4] - 0.4).abs() < 1e-15);
         assert!((p.w.iter().sum::<f64>() - 1.0).abs() < 1e-15);

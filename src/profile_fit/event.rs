@@ -1,6 +1,10 @@
-//! Fitting one buckling event end to end, and many in parallel: per-frame fits, outlier
-//! rejection, the global fit started from the per-frame results, the bootstrap error and the
-//! physical parameters f = Γ·B/L³ and η = t₀·B/L⁴ with the species' median bending modulus.
+//! Fitting one buckling event end to end, and many in parallel: the frames the theory
+//! describes (`trim`: from the head's rest on, without isolated jumps), per-frame fits,
+//! outlier rejection of points, the global fit started from the per-frame results, rejection
+//! of frames the global fit cannot explain (one refit), the bootstrap error and the physical
+//! parameters f = Γ·B/L³ and η = t₀·B/L⁴ with the species' median bending modulus. Frames
+//! shorter than the filament (the tail out of the region of interest) are fitted on their
+//! visible part: their points sit at their absolute arclength from the head.
 //!
 //! Bootstrap (Methods: "repeating the fit 20 times with randomly chosen subsets of the time
 //! steps"): frames are resampled with replacement (Efron 1979) as integer weights on the frame
@@ -25,6 +29,7 @@ use super::frame_fit::{
 use super::global_fit::{GlobalProblem, frame_fraction, start_from_frames};
 use super::model::ProfileModel;
 use super::procrustes::Alignment;
+use super::trim::{Trimming, residual_outliers, trim_by_head};
 use crate::theory::critical_gamma;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -45,6 +50,13 @@ pub struct FitOptions {
     pub global_iters: u64,
     /// Normal quantile of the intervals (1.96: 95%).
     pub interval_z: f64,
+    /// Trim frames before the head's rest, isolated jumps and residual outliers (`trim`).
+    #[serde(default = "yes")]
+    pub trim_frames: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for FitOptions {
@@ -58,6 +70,7 @@ impl Default for FitOptions {
             frame_iters: 200,
             global_iters: 600,
             interval_z: 1.96,
+            trim_frames: true,
         }
     }
 }
@@ -124,6 +137,10 @@ pub struct EventFit {
     pub at_library_edge: bool,
     pub frames: Vec<FrameFit>,
     pub overlays: Vec<FrameOverlay>,
+    /// Root-mean-square distance of each fitted frame from the global model (µm).
+    pub frame_rms_um: Vec<f64>,
+    /// What was left out or fitted partially, and why.
+    pub trimming: Trimming,
 }
 
 /// One event to fit: its contours and its filament length (from buckling.csv).
@@ -232,19 +249,24 @@ struct Preparer<'a> {
 }
 
 impl Preparer<'_> {
+    /// The frame ready for fitting; a frame shorter than the filament by more than the
+    /// tolerance is prepared on absolute arclength (`partial`), a longer one is refused.
     fn prepare(
         &self,
         f: &super::contour::MeasuredFrame,
         keep: &[bool],
     ) -> Result<PreparedFrame, ProfileFitError> {
-        let p =
-            prepare_frame(f, self.offset, keep).ok_or_else(|| ProfileFitError::TooFewPoints {
-                event: self.event.to_string(),
-                frame: f.frame,
-                n_points: keep.iter().filter(|k| **k).count(),
-                min_points: self.options.min_points,
-            })?;
-        let rel = (p.contour_um / self.length_um - 1.0).abs();
+        let too_few = || ProfileFitError::TooFewPoints {
+            event: self.event.to_string(),
+            frame: f.frame,
+            n_points: keep.iter().filter(|k| **k).count(),
+            min_points: self.options.min_points,
+        };
+        let p = prepare_frame(f, self.offset, keep, None).ok_or_else(too_few)?;
+        let rel = p.contour_um / self.length_um - 1.0;
+        if rel < -self.options.length_tolerance {
+            return prepare_frame(f, self.offset, keep, Some(self.length_um)).ok_or_else(too_few);
+        }
         if rel > self.options.length_tolerance {
             return Err(ProfileFitError::LengthMismatch {
                 event: self.event.to_string(),
@@ -417,10 +439,11 @@ fn overlays(
     x: &[f64; 3],
     alignment: &Alignment,
     prep: &Preparer,
-) -> Result<(Vec<FrameOverlay>, f64), ProfileFitError> {
+) -> Result<(Vec<FrameOverlay>, f64, Vec<f64>), ProfileFitError> {
     let (length_um, offset, ln_gamma) = (prep.length_um, prep.offset, x[0]);
     let mut out = Vec::with_capacity(prepared.len());
     let mut residual = 0.0;
+    let mut rms = Vec::with_capacity(prepared.len());
     for (frame, p) in contours.frames.iter().zip(prepared) {
         let u = frame_fraction(x, frame.time_s);
         let verts = model.contour(ln_gamma, u)?;
@@ -437,14 +460,54 @@ fn overlays(
             points_um,
         });
         let d = point_distances(model, p, length_um, ln_gamma, u, alignment)?;
-        residual += d.iter().zip(&p.w).map(|(d, w)| w * d * d).sum::<f64>();
+        let frame_residual = d.iter().zip(&p.w).map(|(d, w)| w * d * d).sum::<f64>();
+        let w_sum: f64 = p.w.iter().sum();
+        rms.push((frame_residual / w_sum.max(f64::MIN_POSITIVE)).sqrt());
+        residual += frame_residual;
     }
-    Ok((out, residual))
+    Ok((out, residual, rms))
 }
 
 /// Fits one event (see the module doc). `rng` drives only the bootstrap resampling.
 #[allow(non_snake_case)]
 pub fn fit_event(
+    model: &ProfileModel,
+    contours: &EventContours,
+    length_um: f64,
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+) -> Result<EventFit, ProfileFitError> {
+    if !options.trim_frames {
+        return fit_kept(model, contours, length_um, bending_modulus_Jm, options, rng);
+    }
+    let (kept, mut trimming) = trim_by_head(contours);
+    let first = fit_kept(model, &kept, length_um, bending_modulus_Jm, options, rng)?;
+    let bad = residual_outliers(&first.frame_rms_um);
+    let min_frames = options.min_frames.max(2);
+    if bad.is_empty() || first.n_frames - bad.len() < min_frames {
+        trimming.partial = first.trimming.partial;
+        return Ok(EventFit { trimming, ..first });
+    }
+    let drop: Vec<u32> = bad.iter().map(|&k| first.frames[k].frame).collect();
+    let fewer = EventContours {
+        event: kept.event.clone(),
+        frames: kept
+            .frames
+            .iter()
+            .filter(|f| !drop.contains(&f.frame))
+            .cloned()
+            .collect(),
+    };
+    let second = fit_kept(model, &fewer, length_um, bending_modulus_Jm, options, rng)?;
+    trimming.residual_outliers = drop;
+    trimming.partial = second.trimming.partial.clone();
+    Ok(EventFit { trimming, ..second })
+}
+
+/// The fit of the given frames, all of them (module doc, after the trimming).
+#[allow(non_snake_case)]
+fn fit_kept(
     model: &ProfileModel,
     contours: &EventContours,
     length_um: f64,
@@ -477,6 +540,23 @@ pub fn fit_event(
         .zip(&masks)
         .map(|(f, m)| prep.prepare(f, m))
         .collect::<Result<_, _>>()?;
+    let partial: Vec<u32> = prepared
+        .iter()
+        .filter(|p| p.partial)
+        .map(|p| p.frame)
+        .collect();
+    // The tail may leave the frame now and then; most frames must show the whole filament, or
+    // L is wrong for these contours.
+    if 2 * partial.len() > prepared.len() {
+        let p = prepared.iter().find(|p| p.partial).unwrap_or(&prepared[0]);
+        return Err(ProfileFitError::LengthMismatch {
+            event: ev.to_string(),
+            frame: p.frame,
+            contour_um: p.contour_um,
+            length_um,
+            tolerance_percent: 100.0 * options.length_tolerance,
+        });
+    }
     let stage = fit_frames(model, contours, &prep, &masks, &mut prepared, gc)?;
     let (mirrored, n_outliers) = (stage.mirrored, spikes + stage.n_outliers);
     // Report the per-frame placements in measured coordinates (they were fitted centred).
@@ -528,7 +608,8 @@ pub fn fit_event(
     let gamma_interval = log_interval(gamma, sd_g, z);
     let f = active_force_from_gamma(gamma, length_um, bending_modulus_Jm);
     let eta = friction_from_time_scale(t0, length_um, bending_modulus_Jm);
-    let (overlays, residual) = overlays(model, contours, &prepared, &x, &alignment, &prep)?;
+    let (overlays, residual, frame_rms_um) =
+        overlays(model, contours, &prepared, &x, &alignment, &prep)?;
     let mut alignment_out = alignment;
     alignment_out.translation_um = [
         alignment.translation_um[0] + offset[0],
@@ -568,6 +649,11 @@ pub fn fit_event(
         at_library_edge: ln_gamma <= lo + edge_tol || ln_gamma >= hi - edge_tol,
         frames: frame_fits,
         overlays,
+        frame_rms_um,
+        trimming: Trimming {
+            partial,
+            ..Trimming::default()
+        },
     })
 }
 

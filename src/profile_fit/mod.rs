@@ -7,6 +7,7 @@
 //! - [`contour`]: grouping `contours.csv` rows, arclength and weights of measured points;
 //! - [`model`]: the library interpolated in s, t and Γ;
 //! - [`procrustes`]: closed-form rotation/translation/reflection;
+//! - [`trim`]: the frames the theory describes (from the head's rest on, no outlier frames);
 //! - [`frame_fit`], [`global_fit`], [`event`]: per-frame fit, global fit, bootstrap, forces;
 //! - [`accuracy`]: fit error against synthetic truth versus wall time.
 
@@ -22,6 +23,7 @@ pub mod procrustes;
 pub mod synth;
 #[cfg(test)]
 mod tests;
+pub mod trim;
 
 pub use contour::{EventContours, MeasuredFrame, group_events};
 pub use error::ProfileFitError;
@@ -32,3 +34,4 @@ pub use event::{
 pub use frame_fit::FrameFit;
 pub use model::{ProfileModel, fit_gammas};
 pub use synth::{ContourTruth, EventTruthSpec, ImagingSpec, SynthOptions, synthetic_contours};
+pub use trim::Trimming;

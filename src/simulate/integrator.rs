@@ -295,6 +295,26 @@ impl Integrator {
         self.check_finite()
     }
 
+    /// Steps until the clock reads exactly `target` (an adaptive run lands on it; a fixed-step
+    /// run stops at the last step not past it), then checks finiteness. For callers that decide
+    /// when to stop from the configuration itself (the synthetic tracked events stop when a
+    /// bead other than the head touches a wall), which [`Integrator::run`] cannot.
+    pub fn advance_to(&mut self, target: f64) -> Result<(), SimulateError> {
+        match self.dt {
+            Some(dt) => {
+                while self.time + 0.5 * dt <= target {
+                    self.fixed_step(dt)?;
+                }
+            }
+            None => {
+                while self.time < target {
+                    self.adaptive_step(target)?;
+                }
+            }
+        }
+        self.check_finite()
+    }
+
     fn check_finite(&self) -> Result<(), SimulateError> {
         if self
             .positions

@@ -81,10 +81,23 @@ pub enum ProfileFit {
     N,
     ActiveForceMedian,
     FrictionMedian,
-    /// Synthetic data only: fraction of events whose true Γ lies in the bootstrap interval.
+    /// Median over events of η_fit/(f_fit/v0): transverse over tangential friction (B cancels).
+    FrictionAnisotropyMedian,
+    /// Events the fit refused.
+    NRefused,
+    /// Frames left out before the head came to rest, as isolated jumps, as residual outliers,
+    /// and frames fitted on their visible part (tail out of frame).
+    TrimmedBeforeRest,
+    TrimmedJumps,
+    TrimmedResidualOutliers,
+    PartialFrames,
+    /// Synthetic data only: fraction of events whose true Γ (t₀) lies in the fitted interval.
     GammaWithinInterval,
-    MedianAbsGammaRelError,
-    MedianAbsForceRatioError,
+    T0WithinInterval,
+    /// Synthetic data only: median |f_fit/f_true − 1| and |η_fit/η_true − 1| with each event's
+    /// own B (so Γ and t₀ are scored separately, free of the species-median B).
+    FMedianAbsRelError,
+    EtaMedianAbsRelError,
 }
 
 impl ProfileFit {
@@ -93,9 +106,16 @@ impl ProfileFit {
             ProfileFit::N => "n",
             ProfileFit::ActiveForceMedian => "active_force_median",
             ProfileFit::FrictionMedian => "friction_median",
+            ProfileFit::FrictionAnisotropyMedian => "friction_anisotropy_median",
+            ProfileFit::NRefused => "n_refused",
+            ProfileFit::TrimmedBeforeRest => "trimmed.frames_before_rest",
+            ProfileFit::TrimmedJumps => "trimmed.jump_frames",
+            ProfileFit::TrimmedResidualOutliers => "trimmed.residual_outlier_frames",
+            ProfileFit::PartialFrames => "trimmed.partial_frames",
             ProfileFit::GammaWithinInterval => "recovery.gamma_within_interval",
-            ProfileFit::MedianAbsGammaRelError => "recovery.median_abs_gamma_rel_error",
-            ProfileFit::MedianAbsForceRatioError => "recovery.median_abs_force_ratio_error",
+            ProfileFit::T0WithinInterval => "recovery.t0_within_interval",
+            ProfileFit::FMedianAbsRelError => "recovery.f_median_abs_rel_error",
+            ProfileFit::EtaMedianAbsRelError => "recovery.eta_median_abs_rel_error",
         }
     }
 }
@@ -103,6 +123,30 @@ impl ProfileFit {
 /// `species.<id>.profile_fits.<…>`.
 pub fn profile_fits(id: &str, k: ProfileFit) -> String {
     format!("species.{id}.profile_fits.{}", k.segment())
+}
+
+/// What the midline step of one species reports: `species.<id>.midlines.<…>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Midlines {
+    NFrames,
+    Source,
+    /// Rendered frames only: RMS distance of the extracted midlines from the generator's (px).
+    RmsErrorPx,
+}
+
+impl Midlines {
+    pub const fn segment(self) -> &'static str {
+        match self {
+            Midlines::NFrames => "n_frames",
+            Midlines::Source => "source",
+            Midlines::RmsErrorPx => "rms_error_px",
+        }
+    }
+}
+
+/// `species.<id>.midlines.<…>`.
+pub fn midlines(id: &str, k: Midlines) -> String {
+    format!("species.{id}.midlines.{}", k.segment())
 }
 
 pub const CRITICAL_GAMMA: &str = "theory.critical_gamma";
@@ -139,8 +183,8 @@ mod tests {
             "species.o_lutea.critical_length_um.q05"
         );
         assert_eq!(
-            profile_fits("k", ProfileFit::MedianAbsGammaRelError),
-            "species.k.profile_fits.recovery.median_abs_gamma_rel_error"
+            profile_fits("k", ProfileFit::FMedianAbsRelError),
+            "species.k.profile_fits.recovery.f_median_abs_rel_error"
         );
     }
 }

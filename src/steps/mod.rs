@@ -10,6 +10,7 @@ pub mod calibration;
 pub mod data;
 mod errors;
 pub mod forces;
+pub mod frames;
 pub mod keys;
 pub mod kirchhoff;
 pub mod profile_fits;
@@ -41,6 +42,8 @@ pub fn register(r: &mut Registry) {
         .register::<bead_chain::BeadChainRuns>()
         .register::<bead_chain::BeadChainSweep>()
         .register::<bead_chain::BeadChainAccuracy>()
+        .register::<frames::RenderFrames>()
+        .register::<frames::Midlines>()
         .register::<profile_fits::ProfileFits>()
         .register::<profile_fits::ProfileFitAccuracy>();
 }

@@ -1,23 +1,30 @@
 //! Step `profile_fits` (per species): buckling contours fitted against the Kirchhoff profile
 //! library (Methods, "Numerics and fitting"), giving f and η per event with the species median
-//! B (figures 4, S3). A species without contours.csv is skipped with a note, not an error.
-//! On synthetic data the step also scores recovery against `contours_truth.json`.
+//! B (figures 4, S3). The contours come from the `midlines` step (images, or contours.csv); a
+//! species without either is skipped with a note, not an error. What the fits left out (frames
+//! before the head's rest, jumps, residual outliers) and fitted partially is counted in the
+//! results and said in the report's notes.
+//!
+//! On synthetic data the step scores recovery against `events_truth.json`, per species and
+//! separately for the two things a profile fit measures: Γ (hence f) and t₀ (hence η). Both are
+//! turned into f and η with each event's own B_i, which no fit can know (it uses the species
+//! median): `|f_fit·B_i/B_med / f_i − 1| = |Γ_fit/Γ_i − 1|`, and likewise for η with the
+//! transverse friction η⊥ the buckling dynamics sets (the profiles are "measured transversely",
+//! Discussion). The anisotropy estimate `η_fit/(f_fit/v0) = t₀ v0/(Γ L)` needs no B at all.
 
 use serde::{Deserialize, Serialize};
 
 use super::bending::BendingModuli;
 use super::data;
+use super::frames::Midlines;
 use super::keys::{self, ProfileFit};
 use super::kirchhoff::KirchhoffSweep;
-use crate::dataset::load::CONTOURS_FILE;
 use crate::error::{Error, Result};
 use crate::profile_fit::accuracy::{AccuracyCase, AccuracyRow, AccuracySetup, accuracy_table};
-use crate::profile_fit::{
-    EventFit, EventInput, FitOptions, ProfileModel, fit_events, group_events,
-};
+use crate::profile_fit::{EventFit, EventInput, FitOptions, ProfileModel, fit_events};
 use crate::stats::quantile;
-use crate::synth::CONTOURS_TRUTH_FILE;
-use crate::synth::contours::ContourEventTruth;
+use crate::synth::EVENTS_TRUTH_FILE;
+use crate::synth::events::TrackedEvents;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct ProfileFits;
@@ -43,25 +50,43 @@ pub struct FittedEvent {
     pub force_over_velocity: f64,
 }
 
-/// Recovery of the synthetic truth (issue "profile fits", acceptance).
+/// Recovery of the synthetic truth, one species.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Recovery {
     pub n: usize,
-    /// Fraction of events whose bootstrap Γ interval holds the true Γ.
+    /// Fractions of events whose fitted Γ (t₀) interval holds the true value.
     pub gamma_within_interval: f64,
-    pub median_abs_gamma_rel_error: f64,
-    /// median |f_fit/f_true − B_median/B_i|: f_fit uses the species median B, so a perfect Γ
-    /// gives exactly B_median/B_i.
-    pub median_abs_force_ratio_error: f64,
+    pub t0_within_interval: f64,
+    /// Median |Γ_fit/Γ_true − 1| = |f_fit/f_true − 1| at the event's own B.
+    pub f_median_abs_rel_error: f64,
+    /// Median |t₀_fit/t₀_true − 1| = |η_fit/η⊥ − 1| at the event's own B.
+    pub eta_median_abs_rel_error: f64,
+    /// The generator's transverse/tangential friction ratio (what the anisotropy estimate
+    /// should find).
+    pub true_friction_anisotropy: f64,
+}
+
+/// Frames left out or fitted partially, summed over a species' events.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct TrimSummary {
+    pub before_rest: usize,
+    pub jumps: usize,
+    pub residual_outliers: usize,
+    pub partial: usize,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ProfileFitsOutput {
     pub species: String,
     pub bending_modulus_Jm: f64,
+    /// Where the contours came from (the midline step's source).
+    pub source: String,
     pub fits: Vec<FittedEvent>,
     /// Events the fit refused, with the reason.
     pub refused: Vec<(String, String)>,
+    pub trimmed: TrimSummary,
+    /// Median over events of η_fit/(f_fit/v0).
+    pub friction_anisotropy_median: Option<f64>,
     pub recovery: Option<Recovery>,
     pub skipped: bool,
 }
@@ -70,14 +95,13 @@ impl StepKind for ProfileFits {
     type Params = ProfileFitParams;
     type Output = ProfileFitsOutput;
     const NAME: &'static str = "profile_fits";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn reads(_: &ProfileFitParams, species: Option<&str>) -> Vec<String> {
         species
             .map(|s| {
                 vec![
-                    format!("{s}/{CONTOURS_FILE}"),
-                    format!("{s}/{CONTOURS_TRUTH_FILE}"),
+                    format!("{s}/{EVENTS_TRUTH_FILE}"),
                     format!("{s}/buckling.csv"),
                 ]
             })
@@ -92,30 +116,31 @@ impl StepKind for ProfileFits {
             .bending_modulus_Jm
             .median;
         let species = data::species_data(ctx)?;
-        let Some(rows) = &species.contours else {
-            let out = ProfileFitsOutput {
-                species: sp.clone(),
-                bending_modulus_Jm: b,
-                fits: vec![],
-                refused: vec![],
-                recovery: None,
-                skipped: true,
-            };
-            return Ok(StepOutput::new(out)
-                .result(keys::profile_fits(&sp, ProfileFit::N), 0)
-                .note(format!(
-                    "{sp} has no contours.csv: profile fits (figure 4) skipped"
-                )));
+        let contours = ctx.input::<Midlines>("midlines")?;
+        let mut out = ProfileFitsOutput {
+            species: sp.clone(),
+            bending_modulus_Jm: b,
+            source: contours.source.clone(),
+            fits: vec![],
+            refused: vec![],
+            trimmed: TrimSummary::default(),
+            friction_anisotropy_median: None,
+            recovery: None,
+            skipped: contours.events.is_empty(),
         };
-        ctx.data_path(&format!("{sp}/{CONTOURS_FILE}"))?;
+        let key = |k| keys::profile_fits(&sp, k);
+        if out.skipped {
+            return Ok(StepOutput::new(out)
+                .result(key(ProfileFit::N), 0)
+                .note(format!(
+                    "{sp} has neither frames nor contours.csv: profile fits (figure 4) skipped"
+                )));
+        }
         let library = ctx.input::<KirchhoffSweep>("kirchhoff_sweep")?;
         let model = ProfileModel::new(&library).map_err(|e| Error::failed(e.to_string()))?;
-        let grouped =
-            group_events(rows).map_err(|e| Error::input(format!("{sp}/{CONTOURS_FILE}: {e}")))?;
         let event_of = |id: &str| species.buckling.iter().find(|r| r.event == id);
         let mut inputs = Vec::new();
-        let mut refused = Vec::new();
-        for c in grouped {
+        for c in contours.events {
             match event_of(&c.event) {
                 Some(r) => inputs.push((
                     EventInput {
@@ -124,7 +149,9 @@ impl StepKind for ProfileFits {
                     },
                     r.velocity_um_s,
                 )),
-                None => refused.push((c.event.clone(), "not in buckling.csv".to_string())),
+                None => out
+                    .refused
+                    .push((c.event.clone(), "not in buckling.csv".to_string())),
             }
         }
         let options = FitOptions {
@@ -134,54 +161,91 @@ impl StepKind for ProfileFits {
         let seed = u64::from_le_bytes(ctx.seed[..8].try_into().unwrap_or([0; 8]));
         let events: Vec<EventInput> = inputs.iter().map(|(e, _)| e.clone()).collect();
         let results = fit_events(&model, &events, b, &options, seed);
-        let mut fits = Vec::new();
         for ((input, v0), r) in inputs.iter().zip(results) {
             match r {
-                Ok(fit) => fits.push(FittedEvent {
+                Ok(fit) => out.fits.push(FittedEvent {
                     force_over_velocity: fit.active_force_nN_per_um / v0,
                     velocity_um_s: *v0,
                     fit,
                 }),
-                Err(e) => refused.push((input.contours.event.clone(), e.to_string())),
+                Err(e) => out
+                    .refused
+                    .push((input.contours.event.clone(), e.to_string())),
             }
         }
-        let recovery = recovery(ctx, &sp, &fits, b)?;
-        let fs: Vec<f64> = fits.iter().map(|f| f.fit.active_force_nN_per_um).collect();
-        let etas: Vec<f64> = fits.iter().map(|f| f.fit.friction_nNs_per_um2).collect();
-        let key = |k| keys::profile_fits(&sp, k);
-        let mut out = StepOutput::new(ProfileFitsOutput {
-            species: sp.clone(),
-            bending_modulus_Jm: b,
-            fits: fits.clone(),
-            refused: refused.clone(),
-            recovery: recovery.clone(),
-            skipped: false,
-        })
-        .result(key(ProfileFit::N), fits.len());
+        for f in &out.fits {
+            let t = &f.fit.trimming;
+            out.trimmed.before_rest += t.before_rest.len();
+            out.trimmed.jumps += t.jumps.len();
+            out.trimmed.residual_outliers += t.residual_outliers.len();
+            out.trimmed.partial += t.partial.len();
+        }
+        let ratios: Vec<f64> = out
+            .fits
+            .iter()
+            .map(|f| f.fit.friction_nNs_per_um2 / f.force_over_velocity)
+            .collect();
+        out.friction_anisotropy_median = quantile::median("anisotropy", &ratios).ok();
+        out.recovery = recovery(ctx, &sp, &out.fits)?;
+        let fs: Vec<f64> = out
+            .fits
+            .iter()
+            .map(|f| f.fit.active_force_nN_per_um)
+            .collect();
+        let etas: Vec<f64> = out
+            .fits
+            .iter()
+            .map(|f| f.fit.friction_nNs_per_um2)
+            .collect();
+        let tr = out.trimmed.clone();
+        let mut step = StepOutput::new(out.clone())
+            .result(key(ProfileFit::N), out.fits.len())
+            .result(key(ProfileFit::NRefused), out.refused.len())
+            .result(key(ProfileFit::TrimmedBeforeRest), tr.before_rest)
+            .result(key(ProfileFit::TrimmedJumps), tr.jumps)
+            .result(
+                key(ProfileFit::TrimmedResidualOutliers),
+                tr.residual_outliers,
+            )
+            .result(key(ProfileFit::PartialFrames), tr.partial);
         if let (Ok(f), Ok(eta)) = (quantile::median("f", &fs), quantile::median("eta", &etas)) {
-            out = out
+            step = step
                 .result(key(ProfileFit::ActiveForceMedian), f)
                 .result(key(ProfileFit::FrictionMedian), eta);
         }
-        if let Some(r) = &recovery {
-            out = out
+        if let Some(a) = out.friction_anisotropy_median {
+            step = step.result(key(ProfileFit::FrictionAnisotropyMedian), a);
+        }
+        if let Some(r) = &out.recovery {
+            step = step
                 .result(
                     key(ProfileFit::GammaWithinInterval),
                     r.gamma_within_interval,
                 )
+                .result(key(ProfileFit::T0WithinInterval), r.t0_within_interval)
                 .result(
-                    key(ProfileFit::MedianAbsGammaRelError),
-                    r.median_abs_gamma_rel_error,
+                    key(ProfileFit::FMedianAbsRelError),
+                    r.f_median_abs_rel_error,
                 )
                 .result(
-                    key(ProfileFit::MedianAbsForceRatioError),
-                    r.median_abs_force_ratio_error,
+                    key(ProfileFit::EtaMedianAbsRelError),
+                    r.eta_median_abs_rel_error,
                 );
         }
-        for (ev, why) in &refused {
-            out = out.note(format!("profile fit {sp}/{ev} refused: {why}"));
+        step = step.note(format!(
+            "profile fits {sp} ({}): {} events fitted, {} refused; left out {} frames before the head came to rest, {} jump frames, {} residual-outlier frames; {} frames fitted on their visible part (tail out of frame)",
+            out.source,
+            out.fits.len(),
+            out.refused.len(),
+            tr.before_rest,
+            tr.jumps,
+            tr.residual_outliers,
+            tr.partial
+        ));
+        for (ev, why) in &out.refused {
+            step = step.note(format!("profile fit {sp}/{ev} refused: {why}"));
         }
-        Ok(out)
+        Ok(step)
     }
 }
 
@@ -189,43 +253,35 @@ fn stats(e: crate::stats::StatsError) -> Error {
     Error::failed(e.to_string())
 }
 
-/// Scores the fits against the generator's per-event truth, when there is one.
-fn recovery(
-    ctx: &StepContext,
-    sp: &str,
-    fits: &[FittedEvent],
-    b_median: f64,
-) -> Result<Option<Recovery>> {
-    let path = ctx.data_path(&format!("{sp}/{CONTOURS_TRUTH_FILE}"))?;
-    let Ok(text) = std::fs::read_to_string(&path) else {
+/// Scores the fits against the generator's per-event truth, when there is one (module doc).
+fn recovery(ctx: &StepContext, sp: &str, fits: &[FittedEvent]) -> Result<Option<Recovery>> {
+    let Some(truth) = data::read_json::<TrackedEvents>(ctx, &format!("{sp}/{EVENTS_TRUTH_FILE}"))?
+    else {
         return Ok(None);
     };
-    let truths: Vec<ContourEventTruth> = serde_json::from_str(&text)
-        .map_err(|e| Error::input(format!("{}: {e}", path.display())))?;
-    let mut within = 0usize;
-    let mut gamma_err = Vec::new();
-    let mut force_err = Vec::new();
+    let (mut within_g, mut within_t) = (0usize, 0usize);
+    let mut f_err = Vec::new();
+    let mut eta_err = Vec::new();
     for f in fits {
-        let Some(t) = truths.iter().find(|t| t.contour.event == f.fit.event) else {
+        let Some(t) = truth.events.iter().find(|t| t.event == f.fit.event) else {
             continue;
         };
-        within += f.fit.gamma_interval.contains(t.contour.gamma) as usize;
-        gamma_err.push((f.fit.gamma / t.contour.gamma - 1.0).abs());
-        force_err.push(
-            (f.fit.active_force_nN_per_um / t.active_force_nN_per_um
-                - b_median / t.bending_modulus_Jm)
-                .abs(),
-        );
+        within_g += f.fit.gamma_interval.contains(t.gamma) as usize;
+        within_t += f.fit.t0_interval.contains(t.t0_s) as usize;
+        f_err.push((f.fit.gamma / t.gamma - 1.0).abs());
+        eta_err.push((f.fit.t0_s / t.t0_s - 1.0).abs());
     }
-    if gamma_err.is_empty() {
+    if f_err.is_empty() {
         return Ok(None);
     }
-    let n = gamma_err.len();
+    let n = f_err.len();
     Ok(Some(Recovery {
         n,
-        gamma_within_interval: within as f64 / n as f64,
-        median_abs_gamma_rel_error: quantile::median("gamma error", &gamma_err).map_err(stats)?,
-        median_abs_force_ratio_error: quantile::median("force error", &force_err).map_err(stats)?,
+        gamma_within_interval: within_g as f64 / n as f64,
+        t0_within_interval: within_t as f64 / n as f64,
+        f_median_abs_rel_error: quantile::median("f error", &f_err).map_err(stats)?,
+        eta_median_abs_rel_error: quantile::median("eta error", &eta_err).map_err(stats)?,
+        true_friction_anisotropy: truth.friction_anisotropy,
     }))
 }
 

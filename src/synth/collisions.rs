@@ -1,25 +1,27 @@
 //! Scene `collisions`: filaments gliding into V-shaped traps buckle or not (Kurjahn et al.,
 //! "Buckling measurements", Fig. 3, Methods "Logistic regression").
 //!
-//! Effect `threshold`: filament i has its own critical length
-//! `Lc_i = Lc + ΔLc·logit(Φ(Z_i))`, Z_i ~ N(0,1), i.e. logistic across the population with
-//! median Lc and scale ΔLc — exactly the distribution the paper's logistic regression
-//! `p(L) = sig((L − Lc)/ΔLc)` estimates. It buckles when its length exceeds it; with its own
-//! bending modulus B_i that is the theory's `L > (Γc B_i/f_i)^(1/3)` for
-//! `f_i = Γc B_i / Lc_i³` (the truth module reports f and η = f/v0 from this).
-//! Effect `observation_scatter`: "previous buckling behavior is not readily repeated", so the
-//! threshold of observation j is `T_ij = Lc + ΔLc·logit(Φ(ρ Z_i + √(1−ρ²) Z_ij))`, a Gaussian
-//! copula: marginally still exactly logistic (Lc, ΔLc), correlated ρ within a filament.
-//! Without the effect ρ = 1 and every observation of a filament has the same outcome.
-//! Effect `velocity`: each filament glides at its own v0 (uniform in the species range),
-//! measured per event with relative Gaussian scatter.
+//! The generator does not assume the analysis' answer: it draws each filament's physics and
+//! lets the theory decide. Filament i has its own bending modulus B_i (lognormal), tangential
+//! friction η_i (lognormal) and free gliding speed v0_i (uniform in the species range); its
+//! propulsion is f = η v0 (the paper's co-linear friction, "Buckling measurements"), and an
+//! observation buckles when L exceeds the theory's critical length `(Γc B_i/f)^(1/3)`
+//! (Kurjahn et al., Eq. Lc). The threshold thus depends on v0 exactly as the paper's
+//! two-regressor model `Lc(v0) = (η v0/(Γc B))^(-1/3)` says, and its population distribution
+//! is whatever B, η and v0 make of it — not the logistic the regression fits.
+//! Effect `threshold`: the rule above. Effect `observation_scatter`: "previous buckling
+//! behavior is not readily repeated", so the friction of observation j is
+//! `η_ij = η_med·exp(σ_η (ρ Z_i + √(1−ρ²) Z_ij))`, a Gaussian copula: marginally the species'
+//! lognormal, correlated ρ within a filament. Without the effect ρ = 1 and every observation of
+//! a filament has the same outcome. Effect `velocity`: the speed is measured per event with
+//! relative Gaussian scatter.
 //! Lengths of colliding filaments are broad (truncated lognormal) so both outcomes are sampled.
 
 use std::fmt::Write as _;
 
 use rand::RngExt;
 
-use super::sampling::{logit_of_normal, scene_rng, standard_normal, truncated_lognormal};
+use super::sampling::{scene_rng, standard_normal, truncated_lognormal};
 use super::spec::{CollisionScene, SpeciesSpec};
 
 pub const SCENE: &str = "collisions";
@@ -43,6 +45,21 @@ pub struct EventDraw {
     pub buckled: bool,
     /// T_ij: this observation buckles iff L > T_ij; for it, Γ = Γc·(L/T_ij)³.
     pub threshold_um: f64,
+    /// The filament's bending modulus B_i.
+    pub bending_modulus_Jm: f64,
+    /// This observation's tangential friction η_ij and force f_ij = η_ij v0_i.
+    pub friction_nNs_per_um2: f64,
+    pub active_force_nN_per_um: f64,
+}
+
+/// The theory's critical length `(Γc B/f)^(1/3)` in µm, B in J·m, f in nN/µm
+/// (1 J·m = 10²¹ nN·µm²).
+pub fn critical_length_um(
+    critical_gamma: f64,
+    bending_modulus_Jm: f64,
+    force_nN_per_um: f64,
+) -> f64 {
+    (critical_gamma * bending_modulus_Jm * 1e21 / force_nN_per_um).cbrt()
 }
 
 /// buckling.csv text for one species, or None if the length window cannot be sampled.
@@ -50,6 +67,7 @@ pub fn buckling_csv(
     seed: u64,
     scene: &CollisionScene,
     species: &SpeciesSpec,
+    critical_gamma: f64,
 ) -> Option<(String, CollisionDraw)> {
     let mut rng = scene_rng(seed, SCENE, &species.id);
     let truth = &species.collisions;
@@ -79,12 +97,17 @@ pub fn buckling_csv(
         let length_um = truncated_lognormal(&mut rng, l.median, l.log_sd, l.min_um, l.max_um)?;
         let [v_lo, v_hi] = truth.velocity_um_s;
         let v0_um_s = v_lo + (v_hi - v_lo) * rng.random::<f64>();
+        let b = &species.bending_modulus;
+        let bending_modulus_Jm = b.median_Jm * (b.log_sd * standard_normal(&mut rng)).exp();
         let z_filament = standard_normal(&mut rng);
         for _ in 0..observations {
             draw.n_events += 1;
             let z = rho * z_filament + independent * standard_normal(&mut rng);
+            let eta = &species.friction;
+            let friction_nNs_per_um2 = eta.median_nNs_per_um2 * (eta.log_sd * z).exp();
+            let active_force_nN_per_um = friction_nNs_per_um2 * v0_um_s;
             let threshold_um =
-                truth.critical_length_um + truth.critical_length_width_um * logit_of_normal(z);
+                critical_length_um(critical_gamma, bending_modulus_Jm, active_force_nN_per_um);
             let buckled = length_um > threshold_um;
             draw.n_buckled += buckled as usize;
             // Resampled until positive: a measured speed of a gliding filament is > 0.
@@ -109,6 +132,9 @@ pub fn buckling_csv(
                 v0_um_s,
                 buckled,
                 threshold_um,
+                bending_modulus_Jm,
+                friction_nNs_per_um2,
+                active_force_nN_per_um,
             });
         }
     }

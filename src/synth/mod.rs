@@ -3,14 +3,14 @@
 //! (`truth.json`), deterministically from the spec's seed.
 //!
 //! Each kind of measurement is a *scene* that simulates only the effects the spec names
-//! (`calibration`, `bending`, `collisions`, `lengths`; see each module). Every (scene, species)
+//! (`calibration`, `bending`, `collisions`, `lengths`, `tracked_events`; see each module). Every (scene, species)
 //! pair draws from its own ChaCha8 stream derived from the seed with blake3, so adding a scene
 //! or a species changes nothing else.
 
 pub mod bending;
 pub mod calibration;
 pub mod collisions;
-pub mod contours;
+pub mod events;
 pub mod lengths;
 pub mod output;
 pub mod sampling;
@@ -22,24 +22,22 @@ use std::path::Path;
 
 use crate::dataset::error::DatasetError;
 use crate::dataset::hash::sha256_hex;
-use crate::dataset::load::{
-    BENDING_FILE, BUCKLING_FILE, CALIBRATION_FILE, CONTOURS_FILE, LENGTHS_FILE,
-};
+use crate::dataset::load::{BENDING_FILE, BUCKLING_FILE, CALIBRATION_FILE, LENGTHS_FILE};
 use crate::dataset::manifest::{MANIFEST_FILE, Manifest, Source, SourceKind};
 use crate::dataset::schema::SpeciesEntry;
 pub use spec::{SyntheticSpec, read_spec};
 pub use truth::{SpeciesTruth, SyntheticTruth};
 
-/// Per-event truth of the contours scene, inside each species folder.
-pub const CONTOURS_TRUTH_FILE: &str = "contours_truth.json";
+/// The tracked events of the `tracked_events` scene (truth and true midlines), inside each
+/// species folder; the workflow renders their frames.
+pub const EVENTS_TRUTH_FILE: &str = "events_truth.json";
 
 /// Where the truth goes, inside the output directory.
 pub const TRUTH_FILE: &str = "truth.json";
 
 /// Generates the dataset of `spec_path` into `out_dir` (atomically) and returns its truth.
-/// `critical_gamma` is Γc ≈ 30.5722 (from the theory module); it enters the truth
-/// (f = Γc B/Lc³) and the contours (each event's Γ = Γc·(L/T)³), never the buckling outcomes,
-/// which follow the critical-length distribution directly.
+/// `critical_gamma` is Γc ≈ 30.5722 (from the theory module); it turns each observation's
+/// B and f into its threshold (Γc B/f)^(1/3) and each tracked event's Γ = Γc·(L/T)³.
 pub fn synthesize(
     spec_path: &Path,
     out_dir: &Path,
@@ -78,35 +76,35 @@ pub fn synthesize(
             bending_csv.into_bytes(),
         ));
         let (buckling_csv, collision_draw) =
-            collisions::buckling_csv(spec.seed, &spec.scenes.collisions, species).ok_or_else(
-                || {
-                    DatasetError::spec(
-                        spec_path,
-                        format!(
-                            "{}: collisions.length_um window holds almost no mass",
-                            species.id
-                        ),
-                    )
-                },
-            )?;
+            collisions::buckling_csv(spec.seed, &spec.scenes.collisions, species, critical_gamma)
+                .ok_or_else(|| {
+                DatasetError::spec(
+                    spec_path,
+                    format!(
+                        "{}: collisions.length_um window holds almost no mass",
+                        species.id
+                    ),
+                )
+            })?;
         files.push((
             format!("{}/{BUCKLING_FILE}", species.id),
             buckling_csv.into_bytes(),
         ));
-        if let Some(scene) = &spec.scenes.contours {
-            let made = contours::contours_csv(
+        if let Some(scene) = &spec.scenes.tracked_events {
+            let made = events::tracked_events_json(
                 spec.seed,
                 scene,
                 species,
                 &collision_draw.events,
                 critical_gamma,
             )
-            .map_err(|m| DatasetError::spec(spec_path, format!("{}: contours: {m}", species.id)))?;
-            if let Some((csv, truth_json)) = made {
-                files.push((format!("{}/{CONTOURS_FILE}", species.id), csv.into_bytes()));
+            .map_err(|m| {
+                DatasetError::spec(spec_path, format!("{}: tracked events: {m}", species.id))
+            })?;
+            if let Some(json) = made {
                 files.push((
-                    format!("{}/{CONTOURS_TRUTH_FILE}", species.id),
-                    truth_json.into_bytes(),
+                    format!("{}/{EVENTS_TRUTH_FILE}", species.id),
+                    json.into_bytes(),
                 ));
             }
         }
@@ -211,14 +209,52 @@ mod tests {
         (dir, truth)
     }
 
+    /// The committed spec without its bead-chain scene (the expensive one), written to a
+    /// temporary file: for the tests of the other scenes.
+    fn cheap_spec(dir: &Path) -> PathBuf {
+        let mut spec = read_spec(&committed_spec()).unwrap();
+        spec.scenes.tracked_events = None;
+        let path = dir.join("cheap.yaml");
+        std::fs::write(&path, serde_yaml::to_string(&spec).unwrap()).unwrap();
+        path
+    }
+
+    /// P(L > threshold) of the collision model in closed form: ln T = (ln Γc + ln B − ln η −
+    /// ln v0)/3 with ln B, ln η normal and v0 uniform, so P(T < L) = E_v0 Φ((3 ln L − ln Γc −
+    /// ln B₀ + ln η₀ + ln v0)/√(σ_B² + σ_η²)), the mean over v0 by Simpson's rule (200
+    /// intervals).
+    fn buckling_probability(species: &spec::SpeciesSpec, length_um: f64) -> f64 {
+        static GC: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+        let gc = *GC.get_or_init(critical_gamma);
+        let (b, eta) = (&species.bending_modulus, &species.friction);
+        let sd = b.log_sd.hypot(eta.log_sd);
+        let [lo, hi] = species.collisions.velocity_um_s;
+        let phi = |v0: f64| {
+            let z = (3.0 * length_um.ln() - (gc * b.median_Jm * 1e21).ln()
+                + eta.median_nNs_per_um2.ln()
+                + v0.ln())
+                / sd;
+            sampling::normal_cdf_pair(z).0
+        };
+        let n = 200;
+        let h = (hi - lo) / n as f64;
+        let mut acc = phi(lo) + phi(hi);
+        for k in 1..n {
+            acc += phi(lo + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        acc * h / 3.0 / (hi - lo)
+    }
+
     fn all_files(dir: &Path) -> BTreeMap<String, String> {
         data_file_hashes(dir).unwrap()
     }
 
     #[test]
     fn two_generations_are_byte_identical_and_load() {
-        let (a, truth) = generate(&committed_spec());
-        let (b, _) = generate(&committed_spec());
+        let tmp = tempfile::tempdir().unwrap();
+        let cheap = cheap_spec(tmp.path());
+        let (a, truth) = generate(&cheap);
+        let (b, _) = generate(&cheap);
         let files_a = all_files(&a.path().join("data"));
         assert_eq!(files_a, all_files(&b.path().join("data")));
         assert!(files_a.contains_key("oscillatoria_lutea/lengths.csv"));
@@ -266,6 +302,36 @@ mod tests {
                 "data/{rel} differs from a fresh generation"
             );
         }
+        assert!(fresh_files.contains_key(&format!("oscillatoria_lutea/{EVENTS_TRUTH_FILE}")));
+    }
+
+    /// The bead-chain scene is byte-identical at one and at two threads (its events run in
+    /// parallel), on a few events of the committed spec.
+    #[test]
+    fn tracked_events_are_identical_at_any_thread_count() {
+        let spec = read_spec(&committed_spec()).unwrap();
+        let scene = spec.scenes.tracked_events.clone().unwrap();
+        let species = &spec.species[0];
+        let (_, draw) = collisions::buckling_csv(
+            spec.seed,
+            &spec.scenes.collisions,
+            species,
+            critical_gamma(),
+        )
+        .unwrap();
+        let few: Vec<_> = draw.events.iter().take(120).cloned().collect();
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    events::tracked_events_json(spec.seed, &scene, species, &few, critical_gamma())
+                        .unwrap()
+                })
+        };
+        let one = run(1).expect("some of 120 collisions are tracked");
+        assert_eq!(Some(one), run(2));
     }
 
     /// The committed data load.
@@ -310,13 +376,14 @@ mod tests {
     /// species' files are unchanged (independent sub-seeds).
     #[test]
     fn third_species_generates_loads_and_leaves_others_unchanged() {
-        let mut spec = read_spec(&committed_spec()).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let cheap = cheap_spec(tmp.path());
+        let mut spec = read_spec(&cheap).unwrap();
         let mut third = spec.species[1].clone();
         third.id = "tertia_synthetica".into();
         third.name = "Tertia synthetica".into();
         third.bending_modulus.median_Jm = 2.0e-16;
-        third.collisions.critical_length_um = 200.0;
-        third.collisions.critical_length_width_um = 25.0;
+        third.friction.median_nNs_per_um2 = 0.5;
         third.collisions.events = 150;
         spec.species.push(third);
         let dir = tempfile::tempdir().unwrap();
@@ -330,9 +397,11 @@ mod tests {
             data.species("tertia_synthetica").unwrap().buckling.len(),
             150
         );
-        assert_eq!(truth.species[2].critical_length_um.median, 200.0);
+        // Its own truth: B = 2e-16 J m and η = 0.5 give Lc ≈ (Γc B/(η v̄0))^(1/3) ≈ 215 µm.
+        let lc = truth.species[2].critical_length_um.median;
+        assert!((190.0..240.0).contains(&lc), "{lc}");
 
-        let (two, _) = generate(&committed_spec());
+        let (two, _) = generate(&cheap);
         let two_files = all_files(&two.path().join("data"));
         let three_files = all_files(&out);
         for (rel, hash) in &two_files {
@@ -347,20 +416,18 @@ mod tests {
     }
 
     /// Independent check of the collision model: whatever ρ, each observation's threshold is
-    /// logistic(Lc, ΔLc), so among 2·10⁴ events the buckled fraction at length L is
-    /// sig((L − Lc)/ΔLc). Tested in three length windows against the closed form, with a
-    /// binomial 4σ tolerance.
+    /// (Γc B/(η v0))^(1/3) with the species' marginal laws, so among 2·10⁴ events the buckled
+    /// fraction near length L is the closed form of `buckling_probability`. Tested in three
+    /// length windows, with a binomial 4σ tolerance.
     #[test]
-    fn buckling_probability_is_the_logistic_truth() {
+    fn buckling_probability_is_the_model_truth() {
         let mut spec = read_spec(&committed_spec()).unwrap();
         let mut species = spec.species.remove(0);
         species.collisions.events = 20_000;
-        let (csv, _) = collisions::buckling_csv(3, &spec.scenes.collisions, &species).unwrap();
-        let (lc, width) = (
-            species.collisions.critical_length_um,
-            species.collisions.critical_length_width_um,
-        );
-        for centre in [lc - width, lc, lc + 1.5 * width] {
+        let (csv, _) =
+            collisions::buckling_csv(3, &spec.scenes.collisions, &species, critical_gamma())
+                .unwrap();
+        for centre in [120.0, 161.0, 220.0] {
             let (mut n, mut k, mut p_sum) = (0usize, 0usize, 0.0);
             for line in csv.lines().skip(1) {
                 let f: Vec<&str> = line.split(',').collect();
@@ -368,7 +435,7 @@ mod tests {
                 if (length - centre).abs() < 5.0 {
                     n += 1;
                     k += (f[4] == "1") as usize;
-                    p_sum += 1.0 / (1.0 + (-(length - lc) / width).exp());
+                    p_sum += buckling_probability(&species, length);
                 }
             }
             let p = p_sum / n as f64;
@@ -391,7 +458,7 @@ mod tests {
         let mut spec = read_spec(&committed_spec()).unwrap();
         let species = spec.species.remove(0);
         let mixed_filaments = |scene: &spec::CollisionScene| {
-            let (csv, _) = collisions::buckling_csv(5, scene, &species).unwrap();
+            let (csv, _) = collisions::buckling_csv(5, scene, &species, critical_gamma()).unwrap();
             let mut outcomes: BTreeMap<String, (bool, bool)> = BTreeMap::new();
             for line in csv.lines().skip(1) {
                 let f: Vec<&str> = line.split(',').collect();
@@ -488,39 +555,41 @@ mod tests {
     }
 
     /// Truth quartiles of B follow the lognormal closed form; checked against the empirical
-    /// quartiles of 10⁵ draws of the same law (independent of the closed form).
+    /// quartiles of 10⁵ draws of the same law (independent of the closed form). The truth's
+    /// median critical length is where the closed-form buckling probability is ½, and the
+    /// paper's values come out of the paper's inputs: Lc ≈ 161 µm, f ≈ 1.0 nN/µm, η = 0.6.
     #[test]
     fn truth_quartiles_match_their_definitions() {
-        let (_, truth) = generate(&committed_spec());
+        let tmp = tempfile::tempdir().unwrap();
+        let (_, truth) = generate(&cheap_spec(tmp.path()));
+        let spec = read_spec(&committed_spec()).unwrap();
         let lutea = &truth.species[0];
         let b = &lutea.bending_modulus_Jm;
+        let log_sd = spec.species[0].bending_modulus.log_sd;
         let mut rng = sampling::scene_rng(99, "check", "");
         let mut draws: Vec<f64> = (0..100_000)
-            .map(|_| 1.4e-16 * (0.28 * sampling::standard_normal(&mut rng)).exp())
+            .map(|_| 1.4e-16 * (log_sd * sampling::standard_normal(&mut rng)).exp())
             .collect();
         draws.sort_by(f64::total_cmp);
         let q = |p| sampling::quantile_sorted(&draws, p).unwrap();
         assert!((q(0.25) / b.q1 - 1.0).abs() < 0.01 && (q(0.75) / b.q3 - 1.0).abs() < 0.01);
-        let lc = &lutea.critical_length_um;
-        // Logistic quartiles are Lc ± ΔLc·ln 3.
-        assert!((lc.q75 - (161.0 + 35.0 * 3f64.ln())).abs() < 1e-9);
-        // Paper: f ≈ 1.0 nN/µm, η ≈ 0.6 (O. lutea) and 0.8 (K. animale) nN·s/µm².
+        for (s, t) in spec.species.iter().zip(&truth.species) {
+            let lc = &t.critical_length_um;
+            let p = buckling_probability(s, lc.median);
+            assert!((p - 0.5).abs() < 0.01, "{}: P(T < median) = {p}", s.id);
+            assert!(lc.q05 < lc.q25 && lc.q25 < lc.median && lc.median < lc.q75);
+        }
         assert!(
-            (lutea.active_force_nN_per_um.median - 1.0).abs() < 0.15,
+            (lutea.critical_length_um.median / 161.0 - 1.0).abs() < 0.05,
+            "{:?}",
+            lutea.critical_length_um
+        );
+        assert!(
+            (lutea.active_force_nN_per_um.median - 1.0).abs() < 0.1,
             "{:?}",
             lutea.active_force_nN_per_um
         );
-        assert!(
-            (lutea.friction_nNs_per_um2.median - 0.6).abs() < 0.1,
-            "{:?}",
-            lutea.friction_nNs_per_um2
-        );
-        let animale = &truth.species[1];
-        assert!(
-            (animale.friction_nNs_per_um2.median - 0.8).abs() < 0.1,
-            "{:?}",
-            animale.friction_nNs_per_um2
-        );
+        assert!((lutea.friction_nNs_per_um2.median - 0.6).abs() < 1e-12);
     }
 
     /// A staging directory left by a killed run is discarded, never merged into the output.
@@ -531,7 +600,7 @@ mod tests {
         std::fs::create_dir_all(staging.join("junk_species")).unwrap();
         std::fs::write(staging.join("junk_species/buckling.csv"), "half-written").unwrap();
         let out = dir.path().join("data");
-        synthesize(&committed_spec(), &out, critical_gamma()).unwrap();
+        synthesize(&cheap_spec(dir.path()), &out, critical_gamma()).unwrap();
         assert!(!staging.exists());
         assert!(!out.join("junk_species").exists());
         assert!(load_dataset(&out).is_ok());

@@ -42,36 +42,86 @@ pub struct Scenes {
     #[serde(default)]
     pub lengths: Option<LengthScene>,
     #[serde(default)]
-    pub contours: Option<ContourScene>,
+    pub tracked_events: Option<TrackedEventScene>,
 }
 
-/// Scene `contours` (see `synth::contours`).
+/// Scene `tracked_events` (see `synth::events`): buckling events simulated by the bead chain
+/// and tracked the way a microscope sees them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ContourScene {
-    /// Fraction of buckled events whose contour stays clear of the walls and is tracked.
+pub struct TrackedEventScene {
+    /// Fraction of buckled events that are tracked (the paper profiles only events clear of
+    /// the channel walls).
     pub tracked_fraction: f64,
-    pub kirchhoff_buckling: KirchhoffBuckling,
-    pub imaging: ContourImaging,
+    pub bead_chain: BeadChainEffect,
+    pub tracking: Tracking,
+    pub imaging: Imaging,
 }
 
+/// Effect `bead_chain`: each tracked event is a bead-chain collision with the V-trap at the
+/// event's own f, η (tangential and transverse), B and L.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct KirchhoffBuckling {
-    /// Events with Γ/Γc below this are too slow to be tracked to 90°.
-    pub min_gamma_over_critical: f64,
-    /// Events with L/T above this lie beyond the profile library.
-    pub max_length_ratio: f64,
+pub struct BeadChainEffect {
+    /// Beads per filament, whatever its length: the bead spacing is a fixed fraction of it.
+    pub beads: usize,
+    /// Transverse over tangential friction coefficient, η⊥/η∥ (1: isotropic).
+    pub friction_anisotropy: f64,
+    /// Bond stiffness in units of F_a/σ (see `simulate::runs`).
+    pub k_bond: f64,
+    /// Local error tolerance of the implicit integrator, σ.
+    pub tolerance: f64,
+    /// Lateral offset of the head from the trap axis, µm, drawn uniformly in this range (sign
+    /// random): the off-centre hit that makes the head slide down one wall.
+    pub offset_um: [f64; 2],
+    /// Angle of incidence, uniform in ±this, degrees.
+    pub incidence_deg: f64,
+    /// Events with Γ/Γc outside this range are not tracked (too slow to buckle within the
+    /// field of view; beyond the profile library, L/Lc ≈ 9).
+    pub gamma_over_critical: [f64; 2],
 }
 
+/// How the events are tracked.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ContourImaging {
+pub struct Tracking {
     /// The experiment's frame intervals; the coarsest giving `min_frames` is used.
     pub frame_intervals_s: Vec<f64>,
     pub min_frames: usize,
-    pub localisation_noise_um: f64,
-    pub point_spacing_um: f64,
+    /// Tracking stops after this many frames from contact.
+    pub max_frames: usize,
+    /// Frames before the head's first contact, uniform in this range.
+    pub pre_contact_frames: [usize; 2],
+    /// Tracking stops when the head has turned by this much (or a bead other than the head
+    /// touches a wall, or the head leaves the apex).
+    pub max_head_angle_deg: f64,
+    /// Fraction of events whose region of interest cuts the tail in the early frames.
+    pub clipped_fraction: f64,
+    /// Fraction of events with one outlier frame (a stage jolt), and the jolt's size.
+    pub outlier_fraction: f64,
+    pub outlier_shift_um: [f64; 2],
+}
+
+/// Micrograph rendering of the tracked frames (`figures::raster`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Imaging {
+    pub pixel_size_um: f64,
+    pub filament_width_um: f64,
+    /// Standard deviation of the Gaussian point-spread function.
+    pub psf_sigma_um: f64,
+    /// Mean photo-electrons of a background pixel (shot noise is Poisson).
+    pub background_electrons: f64,
+    /// Electrons per grey level of the 8-bit frames.
+    pub electrons_per_level: f64,
+    /// Fraction of the light a filament's centre absorbs.
+    pub filament_contrast: f64,
+    /// Relative change of the illumination across the frame (a linear gradient).
+    pub background_gradient: f64,
+    /// Absorption of the trap's wall edge.
+    pub wall_contrast: f64,
+    /// Margin of the region of interest around the tracked filament.
+    pub margin_um: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -133,16 +183,18 @@ pub struct CollisionScene {
     pub velocity: Velocity,
 }
 
-/// Each filament buckles when longer than its own critical length `(Γc B_i/f_i)^(1/3)`.
+/// Each observation buckles when the filament is longer than `(Γc B_i/f_ij)^(1/3)`, with
+/// `f_ij = η_ij v0_i` (Kurjahn et al., "Buckling measurements": f = η v0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Threshold {}
 
-/// Observation-to-observation scatter of one filament's threshold (Gaussian copula).
+/// Observation-to-observation scatter of one filament's friction, hence of its force and its
+/// threshold (Gaussian copula on ln η).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObservationScatter {
-    /// Correlation of one filament's thresholds between observations, in [0, 1].
+    /// Correlation of one filament's ln η between observations, in [0, 1].
     pub copula_rho: f64,
 }
 
@@ -173,6 +225,9 @@ pub struct SpeciesSpec {
     pub strain: Option<String>,
     /// Lognormal across filaments: median and standard deviation of ln B.
     pub bending_modulus: LogNormalSpec,
+    /// Tangential friction η∥ (the one free gliding feels, v0 = f/η∥), lognormal across
+    /// filaments.
+    pub friction: FrictionLogNormal,
     pub bending: BendingTests,
     pub collisions: CollisionTruth,
     #[serde(default)]
@@ -188,6 +243,13 @@ pub struct LogNormalSpec {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+pub struct FrictionLogNormal {
+    pub median_nNs_per_um2: f64,
+    pub log_sd: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BendingTests {
     pub filaments: usize,
     /// Inclusive range of tests (locations along the contour) per filament.
@@ -198,13 +260,9 @@ pub struct BendingTests {
 #[serde(deny_unknown_fields)]
 pub struct CollisionTruth {
     pub events: usize,
-    /// Median `Lc` of the logistic distribution of critical lengths.
-    pub critical_length_um: f64,
-    /// Scale `ΔLc` of that logistic distribution.
-    pub critical_length_width_um: f64,
     /// Lengths of the colliding filaments: lognormal, truncated to `[min_um, max_um]`.
     pub length_um: TruncatedLogNormal,
-    /// Each filament's free gliding speed is uniform in this range.
+    /// Each filament's free gliding speed v0 is uniform in this range; its force is f = η v0.
     pub velocity_um_s: [f64; 2],
     /// A filament is caught again with this probability, up to `max_observations` times.
     pub repeat_probability: f64,
@@ -318,6 +376,9 @@ fn check_spec(spec: &SyntheticSpec) -> Result<(), String> {
     if !(0.0..0.5).contains(&col.velocity.measurement_sd_rel) {
         return Err("velocity.measurement_sd_rel must be in [0, 0.5)".into());
     }
+    if let Some(t) = &spec.scenes.tracked_events {
+        check_tracked(t)?;
+    }
     if spec.species.is_empty() {
         return Err("no species".into());
     }
@@ -337,11 +398,8 @@ fn check_spec(spec: &SyntheticSpec) -> Result<(), String> {
             ));
         }
         let c = &s.collisions;
-        positive("collisions.critical_length_um", c.critical_length_um)?;
-        positive(
-            "collisions.critical_length_width_um",
-            c.critical_length_width_um,
-        )?;
+        positive("friction.median_nNs_per_um2", s.friction.median_nNs_per_um2)?;
+        non_negative("friction.log_sd", s.friction.log_sd)?;
         range("collisions.velocity_um_s", c.velocity_um_s)?;
         range(
             "collisions.length_um [min_um, max_um]",
@@ -363,6 +421,85 @@ fn check_spec(spec: &SyntheticSpec) -> Result<(), String> {
                 return Err(format!("{}: lengths.count must be ≥ 1", s.id));
             }
         }
+    }
+    Ok(())
+}
+
+fn check_tracked(t: &TrackedEventScene) -> Result<(), String> {
+    if !(0.0..=1.0).contains(&t.tracked_fraction) {
+        return Err("tracked_events.tracked_fraction must be in [0, 1]".into());
+    }
+    let b = &t.bead_chain;
+    if b.beads < 11 {
+        return Err(format!("bead_chain.beads must be ≥ 11, got {}", b.beads));
+    }
+    positive("bead_chain.friction_anisotropy", b.friction_anisotropy)?;
+    positive("bead_chain.k_bond", b.k_bond)?;
+    positive("bead_chain.tolerance", b.tolerance)?;
+    range("bead_chain.offset_um", b.offset_um)?;
+    non_negative("bead_chain.incidence_deg", b.incidence_deg)?;
+    range("bead_chain.gamma_over_critical", b.gamma_over_critical)?;
+    if b.gamma_over_critical[0] <= 1.0 {
+        return Err("bead_chain.gamma_over_critical must start above 1 (buckling)".into());
+    }
+    let k = &t.tracking;
+    if k.frame_intervals_s.is_empty() {
+        return Err("tracking.frame_intervals_s is empty".into());
+    }
+    for dt in &k.frame_intervals_s {
+        positive("tracking.frame_intervals_s", *dt)?;
+    }
+    let finest = k
+        .frame_intervals_s
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if k.frame_intervals_s
+        .iter()
+        .any(|dt| ((dt / finest) - (dt / finest).round()).abs() > 1e-9)
+    {
+        return Err("tracking.frame_intervals_s must be multiples of the finest one".into());
+    }
+    if k.min_frames < 4 || k.max_frames < k.min_frames {
+        return Err("tracking needs 4 ≤ min_frames ≤ max_frames".into());
+    }
+    if k.pre_contact_frames[1] < k.pre_contact_frames[0] {
+        return Err("tracking.pre_contact_frames must be [low, high]".into());
+    }
+    if !(k.max_head_angle_deg > 0.0 && k.max_head_angle_deg < 90.0) {
+        return Err("tracking.max_head_angle_deg must be in (0, 90)".into());
+    }
+    for (name, f) in [
+        ("tracking.clipped_fraction", k.clipped_fraction),
+        ("tracking.outlier_fraction", k.outlier_fraction),
+    ] {
+        if !(0.0..=1.0).contains(&f) {
+            return Err(format!("{name} must be in [0, 1]"));
+        }
+    }
+    range("tracking.outlier_shift_um", k.outlier_shift_um)?;
+    let i = &t.imaging;
+    for (name, v) in [
+        ("imaging.pixel_size_um", i.pixel_size_um),
+        ("imaging.filament_width_um", i.filament_width_um),
+        ("imaging.psf_sigma_um", i.psf_sigma_um),
+        ("imaging.background_electrons", i.background_electrons),
+        ("imaging.electrons_per_level", i.electrons_per_level),
+        ("imaging.margin_um", i.margin_um),
+    ] {
+        positive(name, v)?;
+    }
+    for (name, v) in [
+        ("imaging.filament_contrast", i.filament_contrast),
+        ("imaging.wall_contrast", i.wall_contrast),
+        ("imaging.background_gradient", i.background_gradient),
+    ] {
+        if !(0.0..1.0).contains(&v) {
+            return Err(format!("{name} must be in [0, 1)"));
+        }
+    }
+    if i.background_electrons * (1.0 + i.background_gradient) / i.electrons_per_level > 255.0 {
+        return Err("imaging: the brightest background exceeds the 8-bit range".into());
     }
     Ok(())
 }

@@ -1,17 +1,17 @@
 //! The synthetic truth: what the analysis should recover, written to `data/truth.json` so the
 //! report can show it beside each estimate.
 //!
-//! Closed forms where they exist (lognormal quartiles of B: median·exp(±z₀.₇₅σ); logistic
-//! quantiles of Lc: Lc + ΔLc·ln(p/(1−p))). The active force `f = Γc B/Lc³` and friction
-//! `η = f/v0` combine independent variables, so their population quantiles are computed by
-//! Monte Carlo over the generator's own model (10⁵ draws from a dedicated sub-seed; relative
-//! error of the median ≈ 0.5 %).
+//! Closed forms where they exist (lognormal quartiles of B and η: median·exp(±z₀.₇₅σ)). The
+//! active force `f = η v0` and the critical length `Lc = (Γc B/f)^(1/3)` combine independent
+//! variables, so their population quantiles are computed by Monte Carlo over the generator's
+//! own model (10⁵ draws from a dedicated sub-seed; relative error of the median ≈ 0.5 %). The
+//! distribution of Lc is not logistic; the width the logistic regression estimates is compared
+//! with the truth's inter-quartile range divided by 2 ln 3 (a logistic's IQR is 2 ln 3 · ΔLc).
 
 use serde::{Deserialize, Serialize};
 
-use super::sampling::{
-    logistic_quantile, logit_of_normal, quantile_sorted, scene_rng, standard_normal,
-};
+use super::collisions::critical_length_um;
+use super::sampling::{quantile_sorted, scene_rng, standard_normal};
 use super::spec::{SpeciesSpec, SyntheticSpec};
 use rand::RngExt;
 
@@ -28,14 +28,20 @@ pub struct Quartiles {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CriticalLengthTruth {
-    /// Median Lc of the logistic distribution.
+    /// Median of the population's critical lengths (Γc B/f)^(1/3).
     pub median: f64,
-    /// Scale ΔLc.
+    /// (q75 − q25)/(2 ln 3): the logistic scale with the same inter-quartile range.
     pub width: f64,
     pub q05: f64,
     pub q25: f64,
     pub q75: f64,
     pub q95: f64,
+    /// What the paper's one-regressor logistic regression converges to on this generator (its
+    /// fit to 10⁵ collisions from a dedicated sub-seed): the critical lengths are not logistic
+    /// (they follow from B, η and v0), so the estimand differs from the population's median
+    /// and width by the model's misspecification, which the report shows.
+    pub logistic_median: f64,
+    pub logistic_width: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -48,12 +54,17 @@ pub struct SpeciesTruth {
     pub n_bending_filaments: usize,
     pub n_bending_measurements: usize,
     pub critical_length_um: CriticalLengthTruth,
-    /// Population quantiles of f = Γc B/Lc_i³ (Monte Carlo).
+    /// Population quantiles of f = η v0 (Monte Carlo).
     pub active_force_nN_per_um: Quartiles,
-    /// Γc·median(B)/Lc³: what the paper's "insert the medians" estimate targets.
+    /// Γc·median(B)/median(Lc)³: what the paper's "insert the medians" estimate targets.
     pub active_force_from_medians_nN_per_um: f64,
-    /// Population quantiles of η = f/v0 (Monte Carlo).
+    /// Population quartiles of the tangential friction η∥ (lognormal closed form).
     pub friction_nNs_per_um2: Quartiles,
+    /// What the two-regressor logistic regression's η converges to on this generator (as
+    /// `CriticalLengthTruth::logistic_median`, with the species' median B).
+    pub friction_logistic_median_nNs_per_um2: f64,
+    /// Transverse over tangential friction of the tracked events' bead chains (1 = isotropic).
+    pub friction_anisotropy: Option<f64>,
     /// Within-filament correlation of the buckling threshold (1 = no observation scatter).
     pub copula_rho: f64,
     pub n_collision_events: usize,
@@ -93,58 +104,65 @@ pub fn species_truth(
 ) -> Result<SpeciesTruth, String> {
     let b = &species.bending_modulus;
     let c = &species.collisions;
-    let bending_modulus_Jm = Quartiles {
-        median: b.median_Jm,
-        q1: b.median_Jm * (-NORMAL_Q75 * b.log_sd).exp(),
-        q3: b.median_Jm * (NORMAL_Q75 * b.log_sd).exp(),
+    let lognormal = |median: f64, log_sd: f64| Quartiles {
+        median,
+        q1: median * (-NORMAL_Q75 * log_sd).exp(),
+        q3: median * (NORMAL_Q75 * log_sd).exp(),
     };
-    let lq = |p| logistic_quantile(c.critical_length_um, c.critical_length_width_um, p);
-    let critical_length_um = CriticalLengthTruth {
-        median: c.critical_length_um,
-        width: c.critical_length_width_um,
-        q05: lq(0.05),
-        q25: lq(0.25),
-        q75: lq(0.75),
-        q95: lq(0.95),
-    };
+    let bending_modulus_Jm = lognormal(b.median_Jm, b.log_sd);
+    let eta = &species.friction;
     let mut rng = scene_rng(spec.seed, "truth", &species.id);
     let mut forces = Vec::with_capacity(MONTE_CARLO_DRAWS);
-    let mut frictions = Vec::with_capacity(MONTE_CARLO_DRAWS);
+    let mut lengths = Vec::with_capacity(MONTE_CARLO_DRAWS);
     for _ in 0..MONTE_CARLO_DRAWS {
         let modulus_Jm = b.median_Jm * (b.log_sd * standard_normal(&mut rng)).exp();
-        let lc_um = c.critical_length_um
-            + c.critical_length_width_um * logit_of_normal(standard_normal(&mut rng));
+        let friction = eta.median_nNs_per_um2 * (eta.log_sd * standard_normal(&mut rng)).exp();
         let [v_lo, v_hi] = c.velocity_um_s;
         let v0 = v_lo + (v_hi - v_lo) * rng.random::<f64>();
-        // A threshold ≤ 0 means the filament buckles at any length: unbounded force. It keeps
-        // its rank as +∞, so the quantiles stay defined.
-        let f = if lc_um > 0.0 {
-            active_force_nN_per_um(critical_gamma, modulus_Jm, lc_um)
-        } else {
-            f64::INFINITY
-        };
+        let f = friction * v0;
         forces.push(f);
-        frictions.push(f / v0);
+        lengths.push(critical_length_um(critical_gamma, modulus_Jm, f));
     }
+    lengths.sort_by(f64::total_cmp);
+    let lq = |p| quantile_sorted(&lengths, p).ok_or("no Monte Carlo draws");
+    let (q25, q75) = (lq(0.25)?, lq(0.75)?);
+    let estimand = logistic_estimands(spec, species, critical_gamma)?;
+    let critical_length_um = CriticalLengthTruth {
+        median: lq(0.5)?,
+        width: (q75 - q25) / (2.0 * 3f64.ln()),
+        q05: lq(0.05)?,
+        q25,
+        q75,
+        q95: lq(0.95)?,
+        logistic_median: estimand.0,
+        logistic_width: estimand.1,
+    };
     let sample_median = {
         let mut s = counts.bending_moduli_Jm.clone();
         s.sort_by(f64::total_cmp);
         quantile_sorted(&s, 0.5)
     };
+    let lc_median = critical_length_um.median;
     let truth = SpeciesTruth {
         id: species.id.clone(),
         bending_modulus_Jm,
+        critical_length_um,
         bending_modulus_sample_median_Jm: sample_median.ok_or("no bending filaments")?,
         n_bending_filaments: counts.bending_moduli_Jm.len(),
         n_bending_measurements: counts.n_bending_measurements,
-        critical_length_um,
         active_force_nN_per_um: quartiles(forces)?,
         active_force_from_medians_nN_per_um: active_force_nN_per_um(
             critical_gamma,
             b.median_Jm,
-            c.critical_length_um,
+            lc_median,
         ),
-        friction_nNs_per_um2: quartiles(frictions)?,
+        friction_nNs_per_um2: lognormal(eta.median_nNs_per_um2, eta.log_sd),
+        friction_logistic_median_nNs_per_um2: estimand.2,
+        friction_anisotropy: spec
+            .scenes
+            .tracked_events
+            .as_ref()
+            .map(|t| t.bead_chain.friction_anisotropy),
         copula_rho: rho,
         n_collision_events: counts.n_collision_events,
         n_collision_filaments: counts.n_collision_filaments,
@@ -155,6 +173,61 @@ pub fn species_truth(
             .flatten(),
     };
     Ok(truth)
+}
+
+/// Collisions drawn for the estimands: large enough that their fits' standard errors are
+/// ≈ 0.3 % of the estimates.
+const ESTIMAND_EVENTS: usize = 100_000;
+
+/// The paper's two logistic regressions (`analysis::buckling_logistic`,
+/// `analysis::velocity_logistic`) on `ESTIMAND_EVENTS` collisions of the species' model:
+/// (Lc, ΔLc, η) they converge to.
+fn logistic_estimands(
+    spec: &SyntheticSpec,
+    species: &SpeciesSpec,
+    critical_gamma: f64,
+) -> Result<(f64, f64, f64), String> {
+    use crate::dataset::schema::BucklingRow;
+    let mut big = species.clone();
+    big.collisions.events = ESTIMAND_EVENTS;
+    let seed = spec.seed ^ 0x5eed_e571_3a4d;
+    let (csv, _) =
+        super::collisions::buckling_csv(seed, &spec.scenes.collisions, &big, critical_gamma)
+            .ok_or("the length window holds almost no mass")?;
+    let mut rows: Vec<BucklingRow> = Vec::with_capacity(ESTIMAND_EVENTS);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |k: usize| f[k].parse::<f64>().map_err(|e| e.to_string());
+        rows.push(BucklingRow {
+            event: f[0].to_string(),
+            filament: f[1].to_string(),
+            length_um: num(2)?,
+            velocity_um_s: num(3)?,
+            buckled: f[4] == "1",
+            obstacle: f[5].to_string(),
+            weight: 0.0,
+        });
+    }
+    let mut per_filament = std::collections::HashMap::<String, usize>::new();
+    for r in &rows {
+        *per_filament.entry(r.filament.clone()).or_default() += 1;
+    }
+    for r in &mut rows {
+        r.weight = 1.0 / per_filament[&r.filament] as f64;
+    }
+    let one = crate::analysis::buckling_logistic::fit_critical_length(&rows)
+        .map_err(|e| e.to_string())?;
+    let two = crate::analysis::velocity_logistic::fit_friction(
+        &rows,
+        critical_gamma,
+        species.bending_modulus.median_Jm,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok((
+        one.critical_length_um.median,
+        one.critical_length_um.width,
+        two.friction_nNs_per_um2.median,
+    ))
 }
 
 /// f = Γc B/Lc³ in nN/µm, B in J·m, Lc in µm (1 N/m = 10³ nN/µm): Kurjahn et al. Eq. (Lc).
