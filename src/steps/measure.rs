@@ -16,6 +16,8 @@ pub const FIT_TIMES: &str = "rows.fit_s";
 pub const ROW_WALL_TIMES: &str = "rows.wall_time_s";
 /// bead_chain_runs: wall time of each collision run.
 pub const RUN_WALL_TIMES: &str = "runs.wall_time_s";
+/// midlines: extraction time per frame of each accuracy row (milliseconds).
+pub const MIDLINE_MS_PER_FRAME: &str = "accuracy.ms_per_frame";
 /// bead_chain_sweep: wall time of the whole sweep (a number).
 pub const WALL_TIME: &str = "wall_time_s";
 
