@@ -29,6 +29,12 @@ steps:
     kind: bending_comparison
     needs: [bending]
 
+  # Where the paper's p = 6.87e-3 falls among generator replicates of the bending scene
+  # (synthetic stand-in only; no seed is chosen to match it).
+  - id: bending_p_replicates
+    kind: bending_p_replicates
+    params: {replicates: 200}
+
   # Eq. (logistic) with weights 1/N: L_c ± ΔL_c (figs. 3b–d).
   - id: logistic
     kind: buckling_logistic

@@ -77,3 +77,88 @@ fn friction_anisotropy_two_is_detected() {
         .unwrap_or(f64::NAN);
     assert!(e < 0.15, "η error {e}");
 }
+
+/// A species with real images (`data/<id>/frames/`, the README's layout) is read from them: two
+/// of the stand-in's events rendered with the library's renderer are written as PNG stacks with
+/// their index; the midline step takes them ("data frames") instead of rendering, and a stack
+/// whose checksum does not match the index is refused.
+#[test]
+fn a_species_with_frames_is_read_from_them() {
+    use buckle::figures::raster::{Band, Camera, RasterFrame, catmull_rom, render_frame};
+    use buckle::synth::events::TrackedEvents;
+    use rand::SeedableRng;
+    let p = project();
+    let sp = p.path().join("data/kamptonema_animale");
+    let tracked: TrackedEvents = serde_json::from_slice(
+        &std::fs::read(sp.join("events_truth.json")).expect("events truth"),
+    )
+    .expect("json");
+    let im = &tracked.imaging;
+    let camera = Camera {
+        pixel_size_um: im.pixel_size_um,
+        psf_sigma_um: im.psf_sigma_um,
+        background_electrons: im.background_electrons,
+        electrons_per_level: im.electrons_per_level,
+        background_gradient: im.background_gradient,
+        gradient_angle_rad: 0.3,
+    };
+    std::fs::create_dir_all(sp.join("frames")).expect("mkdir");
+    let mut index = String::from("event,frame,time_s,pixel_size_um,stack,stack_sha256\n");
+    let mut n_frames = 0;
+    for e in tracked.events.iter().take(2) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let frames: Vec<Vec<u8>> = e
+            .frames
+            .iter()
+            .map(|f| {
+                let line = catmull_rom(&f.midline_um, 4);
+                // Real stacks start at the image corner: the index carries no origin.
+                let line: Vec<[f64; 2]> = line
+                    .iter()
+                    .map(|q| [q[0] - e.roi.x0_um, q[1] - e.roi.y0_um])
+                    .collect();
+                let frame = RasterFrame {
+                    origin_um: [0.0, 0.0],
+                    width_px: e.roi.width_px,
+                    height_px: e.roi.height_px,
+                    bands: vec![Band {
+                        polyline_um: &line,
+                        width_um: im.filament_width_um,
+                        contrast: im.filament_contrast,
+                    }],
+                };
+                render_frame(&frame, &camera, &mut rng).expect("render")
+            })
+            .collect();
+        let png = buckle::dataset::frames::encode_stack(e.roi.width_px, e.roi.height_px, &frames)
+            .expect("png");
+        let name = format!("{}.png", e.event);
+        std::fs::write(sp.join("frames").join(&name), &png).expect("write stack");
+        let sha = buckle::dataset::hash::sha256_hex(&png);
+        for f in &e.frames {
+            index.push_str(&format!(
+                "{},{},{},{},{name},sha256:{sha}\n",
+                e.event, f.frame, f.time_s, im.pixel_size_um
+            ));
+            n_frames += 1;
+        }
+    }
+    std::fs::write(sp.join("frames/index.csv"), &index).expect("index");
+    let o = run(&buckle_bin(), p.path(), &["run", "midlines/kamptonema_animale"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = results(p.path());
+    let m = &r["species"]["kamptonema_animale"]["midlines"];
+    assert_eq!(m["source"], "data frames", "{m}");
+    assert_eq!(m["n_frames"].as_f64(), Some(n_frames as f64), "{m}");
+    // A stack that does not match its checksum is refused when read, naming the file (the
+    // cache key follows the index, whose checksums name the stacks: `--force` reads again).
+    let first = tracked.events[0].event.clone();
+    std::fs::write(sp.join("frames").join(format!("{first}.png")), b"not a png").expect("corrupt");
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["run", "midlines/kamptonema_animale", "--force", "midlines"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("checksum mismatch"), "{}", stderr(&o));
+}

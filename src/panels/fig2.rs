@@ -18,7 +18,7 @@ impl StepKind for Fig2Panel {
     type Params = PanelParams;
     type Output = PanelOutput;
     const NAME: &'static str = "fig2_panel";
-    const VERSION: u32 = 6;
+    const VERSION: u32 = 7;
 
     fn run(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
         match p.panel.as_str() {
@@ -136,8 +136,15 @@ fn fig2b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
             "Box plot of the bending moduli of N = {n} individual filaments (points; each the \
              median of its 2–10 measurements). Box limits: first and third quartile; whiskers: \
              the last measurement within one inter-quartile distance of the box. p-value: {} \
-             (paper: 6.87×10⁻³).",
-            cmp.test
+             (paper: 6.87×10⁻³). B = Δx³/48 · ∂P/∂d with Δx = {} µm, {} (parameter \
+             `bending.span_um`; the 45 µm clear gap between the pillars would give 0.178 × B).",
+            cmp.test,
+            all.first().map_or(f64::NAN, |(_, b)| b.span_um),
+            if all.first().is_some_and(|(_, b)| b.span_from_parameter) {
+                "set in workflow.yaml"
+            } else {
+                "the span in bending.csv: the 80 µm pillar pitch of the stand-in"
+            }
         ),
         box_plot(&spec).map_err(fig)?,
     )

@@ -263,8 +263,9 @@ fn just_above_critical_length() {
 }
 
 /// Hard case: tracking starts when the head angle is already 70°: only a few late frames
-/// (70°–85°) are seen. The fit either refuses or covers the truth (Γ, t₀ and the time from
-/// contact to 90°) within its intervals. (On this data a start at 50° was found no harder than
+/// (70°–85°) are seen. The fit either refuses for a reason that names this case — the frames
+/// lie beyond the library (`BeyondLibrary`) or too few remain (`TooFewFrames`) — or covers the
+/// truth (Γ, t₀ and the time from contact to 90°) within its intervals. (On this data a start at 50° was found no harder than
 /// one at 3°: the nonlinear phase carries the information about Γ and t₀.)
 #[test]
 fn late_start_is_uncertain_or_refused() {
@@ -277,7 +278,13 @@ fn late_start_is_uncertain_or_refused() {
     };
     let (input, truth) = event("l", 200.0, 150.0, 5.0, 0.3, &late, &mut rng);
     match fit_event(&model, &input.contours, 200.0, B_JM, &o, &mut rng) {
-        Err(e) => eprintln!("late start refused: {e}"),
+        Err(e) => assert!(
+            matches!(
+                e,
+                ProfileFitError::BeyondLibrary { .. } | ProfileFitError::TooFewFrames { .. }
+            ),
+            "late start refused for another reason: {e}"
+        ),
         Ok(fit) => {
             eprintln!(
                 "late start ({} frames): Γ {:.1} [{:.1}, {:.1}] truth {:.1}; t0 {:.2} [{:.2}, {:.2}]; time to 90° {:.2} s vs {:.2} s",
@@ -358,7 +365,8 @@ fn parallel_fits_are_deterministic() {
 }
 
 /// A filament more active than the library's largest Γ (40Γc against 25Γc) is not silently
-/// fitted as an interior value: either refused or flagged `at_library_edge`.
+/// fitted as an interior value: either refused as `BeyondLibrary` or flagged
+/// `at_library_edge`.
 #[test]
 fn beyond_library_range_is_flagged() {
     let model = test_model();
@@ -382,6 +390,9 @@ fn beyond_library_range_is_flagged() {
         &mut rng,
     ) {
         Ok(fit) => assert!(fit.at_library_edge, "Γ = {}", fit.gamma),
-        Err(e) => eprintln!("refused: {e}"),
+        Err(e) => assert!(
+            matches!(e, ProfileFitError::BeyondLibrary { .. }),
+            "refused for another reason: {e}"
+        ),
     }
 }

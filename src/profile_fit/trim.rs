@@ -135,7 +135,7 @@ pub fn residual_outliers(rms_um: &[f64]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::profile_fit::MeasuredFrame;
+    use crate::profile_fit::contour::MeasuredFrame;
 
     fn frame(k: u32, head: [f64; 2]) -> MeasuredFrame {
         MeasuredFrame {

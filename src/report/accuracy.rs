@@ -4,13 +4,18 @@
 //! the last bit) are drawn at 10⁻¹⁶, machine precision, since a log axis has no zero.
 
 use crate::error::{Error, Result};
-use crate::figures::charts::{AccuracyCurve, Axis, ErrorVsTime, error_vs_time};
+use crate::figures::charts::{
+    AccuracyCurve, Axis, ErrorVsTime, Histogram, HistogramWithCurve, Series, error_vs_time,
+    histogram_with_curve,
+};
 use crate::figures::style::{self, Size};
 use crate::report::html::Panel;
 use crate::simulate::accuracy::AccuracyTable;
 use crate::simulate::scene::IntegratorKind;
+use crate::steps::frames::MidlineOutput;
 use crate::steps::kirchhoff::TheoryAccuracy;
 use crate::steps::profile_fits::ProfileAccuracy;
+use crate::steps::replicates::PReplicates;
 use crate::workflow::RunView;
 
 const FLOOR: f64 = 1e-16;
@@ -89,7 +94,169 @@ pub fn panels(view: &RunView) -> Result<Vec<Panel>> {
             .map_err(|e| Error::failed(format!("bead_chain_accuracy record: {e}")))?;
         out.extend(bead_chain_panel(view, &t)?);
     }
+    out.extend(midline_panel(view)?);
+    if let Some(a) = view.outcome.artifacts.get("bending_p_replicates") {
+        let r: Option<PReplicates> = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("bending_p_replicates record: {e}")))?;
+        if let Some(r) = r {
+            out.extend(p_replicates_panel(view, &r)?);
+        }
+    }
     Ok(out)
+}
+
+/// Midline extraction: RMS distance from the generator's midlines (px) against the time per
+/// frame, over the number of ridge refinements (0: the pixel skeleton), one curve per species.
+fn midline_panel(view: &RunView) -> Result<Option<Panel>> {
+    let mut curves = Vec::new();
+    let mut step = None;
+    let mut text = Vec::new();
+    for (id, a) in &view.outcome.artifacts {
+        if a.kind != "midlines" {
+            continue;
+        }
+        let m: MidlineOutput = serde_json::from_value(a.record.clone())
+            .map_err(|e| Error::failed(format!("{id} record: {e}")))?;
+        if m.accuracy.is_empty() {
+            continue;
+        }
+        step.get_or_insert_with(|| id.clone());
+        let pts = m
+            .accuracy
+            .iter()
+            .map(|r| {
+                (
+                    1e-3 * r.ms_per_frame,
+                    r.rms_error_px,
+                    r.refinements == m.default_refinements,
+                )
+            })
+            .collect();
+        curves.extend(curve(
+            format!("{}: refinements 0 … {}", m.species, m.default_refinements),
+            curves.len(),
+            pts,
+        ));
+        if let Some(d) = m
+            .accuracy
+            .iter()
+            .find(|r| r.refinements == m.default_refinements)
+        {
+            text.push(format!(
+                "{}: {:.3} px RMS over {} points at {:.1} ms per frame",
+                m.species, d.rms_error_px, d.n_points, d.ms_per_frame
+            ));
+        }
+    }
+    let Some(step) = step else {
+        return Ok(None);
+    };
+    panel(
+        view,
+        "accuracy-midlines",
+        &step,
+        "Midline extraction",
+        format!(
+            "Sub-pixel midlines from the rendered micrographs (threshold, geodesic skeleton, ridge \
+             refinement) against the generator's midlines, away from the filament's ends: RMS \
+             distance in pixels versus wall time per frame, for 0 refinements (the pixel \
+             skeleton) and more; the ringed point is the workflow's setting. Default: {}.",
+            text.join("; ")
+        ),
+        "RMS distance from the true midline (px)",
+        curves,
+    )
+}
+
+/// Where the paper's p falls among generator replicates of the bending comparison.
+fn p_replicates_panel(view: &RunView, r: &PReplicates) -> Result<Option<Panel>> {
+    let logs: Vec<f64> = r.p_values.iter().map(|p| p.log10()).collect();
+    let lo = logs
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(r.paper_p_value.log10())
+        .floor();
+    let hi = logs
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
+        .max(0.0);
+    let width = 0.25;
+    let nb = (((hi - lo) / width).ceil() as usize).max(1);
+    let mut counts = vec![0usize; nb];
+    for l in &logs {
+        counts[(((l - lo) / width).floor() as usize).min(nb - 1)] += 1;
+    }
+    let mut sorted = logs.clone();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len() as f64;
+    let cdf: Vec<(f64, f64)> = sorted
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (*l, (k + 1) as f64 / n))
+        .collect();
+    let reproduced =
+        crate::report::numbers::get(view.results, crate::steps::keys::BENDING_COMPARISON_P_VALUE);
+    let mut curves = vec![
+        Series {
+            label: "fraction of replicates with p below".into(),
+            colour: style::categorical(1),
+            points: cdf,
+        },
+        Series {
+            label: format!("paper, p = {:.3e}", r.paper_p_value),
+            colour: style::categorical(3),
+            points: vec![
+                (r.paper_p_value.log10(), 0.0),
+                (r.paper_p_value.log10(), 1.0),
+            ],
+        },
+    ];
+    if let Some(p) = reproduced {
+        curves.push(Series {
+            label: format!("this run, p = {p:.3e}"),
+            colour: style::categorical(0),
+            points: vec![(p.log10(), 0.0), (p.log10(), 1.0)],
+        });
+    }
+    let svg = histogram_with_curve(&HistogramWithCurve {
+        size: Size::PANEL,
+        x: Axis::dimensionless("log₁₀ p (Mann–Whitney U, two species)"),
+        y: Axis::dimensionless("Replicates"),
+        y_secondary: Axis::dimensionless("Cumulative fraction"),
+        histograms: vec![Histogram {
+            label: format!("{} generator replicates", r.p_values.len()),
+            colour: style::categorical(2),
+            bins: counts
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| (lo + i as f64 * width, lo + (i + 1) as f64 * width, c as f64))
+                .collect(),
+        }],
+        curves,
+    })
+    .map_err(|e| Error::failed(format!("p-value replicates panel: {e}")))?;
+    Ok(Some(Panel {
+        id: "honest-p-replicates".into(),
+        title: "Honest spreads: the p-value of figure 2b".into(),
+        caption: format!(
+            "The bending comparison (Mann–Whitney U on per-filament moduli) repeated on {} \
+             replicates of the stand-in's bending scene, whose spreads are the paper's \"±\" read \
+             as half the inter-quartile range. Median p = {:.2e} (5–95 %: {:.2e} … {:.2e}); the \
+             paper's p = {:.2e} lies at the {:.0}th percentile ({:.1} % of replicates have a \
+             smaller or equal p). No seed was chosen to match it.",
+            r.p_values.len(),
+            r.median_p,
+            r.q05_p,
+            r.q95_p,
+            r.paper_p_value,
+            100.0 * r.fraction_at_or_below_paper,
+            100.0 * r.fraction_at_or_below_paper
+        ),
+        svg,
+        provenance: super::provenance::of(view.engine, view.outcome, "bending_p_replicates"),
+    }))
 }
 
 /// Method of lines (over n and tolerance), the Γc root finder and the hypergeometric series.

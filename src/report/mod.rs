@@ -101,9 +101,14 @@ pub fn render(view: &RunView) -> Result<String> {
     let numbers = numbers::rows(view, truth.as_ref())?;
     if !numbers.is_empty() {
         notes.push(
-            "Numbers table: ± of the reproduced values and the truth is half the inter-quartile \
-             distance of the population (Lc: the logistic width ΔLc; k: standard error); the \
-             paper's ± as printed there."
+            "Numbers table: ± of a reproduced value is its standard error (bootstrap for Lc, ΔLc \
+             and η; from the quartiles and n for B; by the delta method from Lc's for f); the \
+             paper's ± as printed, read as the row says (B, η, f: half the inter-quartile range \
+             of the population, as data/synthetic.yaml reads it; Lc: the logistic width ΔLc). \
+             The verdict compares the paper with the reproduction in units of their combined \
+             standard error (the paper's from its ± and n), and the synthetic truth with the \
+             reproduction's; for the logistic regressions the truth is what they converge to on \
+             the generator, whose critical lengths are not logistic."
                 .into(),
         );
     }

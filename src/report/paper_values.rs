@@ -19,12 +19,28 @@ pub struct Printed {
     /// What statistic the "±" denotes, where the paper says or implies it.
     #[serde(default)]
     pub reads_as: Option<String>,
+    /// The sample size behind a printed median, where the paper gives it.
+    #[serde(default)]
+    pub n: Option<f64>,
     /// Where in the paper the number is printed.
     #[serde(rename = "where")]
     pub location: String,
 }
 
 impl Printed {
+    /// Standard error of the printed median when its "±" is a population spread and the
+    /// sample size is known: 1.2533·σ/√n (the asymptotic SE of a median, σ from the spread:
+    /// half-IQR/0.6745, or a logistic width·π/√3).
+    pub fn median_se(&self) -> Option<f64> {
+        let (pm, n) = (self.plus_minus?, self.n?);
+        let sigma = match self.reads_as.as_deref() {
+            Some(r) if r.contains("logistic width") => pm * std::f64::consts::PI / 3f64.sqrt(),
+            Some(r) if r.contains("inter-quartile") => pm / 0.6745,
+            _ => return None,
+        };
+        Some(1.2533 * sigma / n.sqrt())
+    }
+
     pub fn as_value(&self) -> Value {
         match self.plus_minus {
             Some(e) => Value::with_error(self.value, e),
@@ -54,6 +70,16 @@ pub struct PaperValues {
     pub bending_comparison_p_value: Printed,
     pub bead_chain_analytic_lc_sigma: Printed,
     pub bead_chain_threshold_over_analytic: Printed,
+    pub bending_filaments: Printed,
+    pub bending_tests_min: Printed,
+    pub bending_tests_max: Printed,
+    pub velocity_min_um_s: Printed,
+    pub velocity_max_um_s: Printed,
+    pub bead_chain_beads: Vec<usize>,
+    pub bead_chain_beads_where: String,
+    pub claim_friction_isotropic: Printed,
+    pub claim_profile_centred: Printed,
+    pub claim_lc_at_length_peak: Printed,
     /// By species id of the manifest; a species the paper does not have has no entry.
     pub species: BTreeMap<String, PaperSpecies>,
 }

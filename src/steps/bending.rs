@@ -18,20 +18,53 @@ pub struct BendingModuli;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BendingParams {}
+pub struct BendingParams {
+    /// Δx in B = Δx³/48 · ∂P/∂d, the paper's "distance between the pillars" (Methods), µm.
+    /// Default: each ramp's `span_um` — the 80 µm pillar pitch in the stand-in, the span of a
+    /// straight filament resting on the pillars. The clear gap between the 35 µm pillars,
+    /// 45 µm, is the other reading; it scales every B by (45/80)³ = 0.178.
+    #[serde(default)]
+    pub span_um: Option<f64>,
+}
+
+impl BendingParams {
+    /// The rows with Δx replaced when the parameter is set.
+    fn rows(
+        &self,
+        rows: &[crate::dataset::schema::BendingRow],
+    ) -> Result<Vec<crate::dataset::schema::BendingRow>> {
+        match self.span_um {
+            None => Ok(rows.to_vec()),
+            Some(dx) if dx.is_finite() && dx > 0.0 => Ok(rows
+                .iter()
+                .map(|r| crate::dataset::schema::BendingRow {
+                    span_um: dx,
+                    ..r.clone()
+                })
+                .collect()),
+            Some(dx) => Err(Error::input(format!(
+                "bending.span_um = {dx} must be positive"
+            ))),
+        }
+    }
+}
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BendingOutput {
     pub species: String,
     pub bending: SpeciesBending,
     pub figures: BendingFigureData,
+    /// Δx used (µm): the parameter, or the data's span (the first ramp's) when it is unset.
+    pub span_um: f64,
+    /// Whether Δx came from the step's parameter rather than the data.
+    pub span_from_parameter: bool,
 }
 
 impl StepKind for BendingModuli {
     type Params = BendingParams;
     type Output = BendingOutput;
     const NAME: &'static str = "bending_moduli";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn reads(_: &BendingParams, species: Option<&str>) -> Vec<String> {
         species
@@ -40,10 +73,10 @@ impl StepKind for BendingModuli {
             .collect()
     }
 
-    fn run(_: &BendingParams, ctx: &StepContext) -> Result<StepOutput<BendingOutput>> {
+    fn run(p: &BendingParams, ctx: &StepContext) -> Result<StepOutput<BendingOutput>> {
         let sp = ctx.species()?.to_string();
         ctx.data_path(&format!("{sp}/{BENDING_FILE}"))?;
-        let rows = &data::species_data(ctx)?.bending;
+        let rows = &p.rows(&data::species_data(ctx)?.bending)?;
         let k = ctx
             .input::<Calibration>("calibration")?
             .pipette_k_nN_per_um
@@ -56,6 +89,8 @@ impl StepKind for BendingModuli {
             species: sp.clone(),
             bending: bending.clone(),
             figures,
+            span_um: rows.first().map_or(f64::NAN, |r| r.span_um),
+            span_from_parameter: p.span_um.is_some(),
         })
         .result(key(Stat::Median), b.median)
         .result(key(Stat::Q1), b.q1)

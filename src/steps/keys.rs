@@ -165,6 +165,11 @@ pub const PIPETTE_K_SE: &str = "calibration.pipette_k_nN_per_um.se";
 pub const BENDING_COMPARISON_P_VALUE: &str = "comparison.bending_modulus.p_value";
 pub const BENDING_COMPARISON_TEST: &str = "comparison.bending_modulus.test";
 pub const BENDING_COMPARISON_WELCH_P_VALUE: &str = "comparison.bending_modulus.welch_p_value";
+/// Generator replicates of the comparison (synthetic stand-in only).
+pub const P_REPLICATES_N: &str = "comparison.bending_modulus.replicates.n";
+pub const P_REPLICATES_MEDIAN: &str = "comparison.bending_modulus.replicates.median_p_value";
+pub const P_REPLICATES_PAPER_FRACTION: &str =
+    "comparison.bending_modulus.replicates.fraction_at_or_below_paper";
 
 pub const BEAD_CHAIN_ANALYTIC_LC: &str = "simulation.bead_chain.analytic_lc_sigma";
 pub const BEAD_CHAIN_THRESHOLD_LC: &str = "simulation.bead_chain.threshold_lc_sigma";

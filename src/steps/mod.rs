@@ -14,6 +14,7 @@ pub mod frames;
 pub mod keys;
 pub mod kirchhoff;
 pub mod profile_fits;
+pub mod replicates;
 pub mod theory;
 pub mod truth;
 
@@ -45,7 +46,8 @@ pub fn register(r: &mut Registry) {
         .register::<frames::RenderFrames>()
         .register::<frames::Midlines>()
         .register::<profile_fits::ProfileFits>()
-        .register::<profile_fits::ProfileFitAccuracy>();
+        .register::<profile_fits::ProfileFitAccuracy>()
+        .register::<replicates::BendingReplicates>();
 }
 
 /// The validated dataset: every defect is refused here, before any step runs (exit 2).

@@ -13,6 +13,7 @@ pub mod collisions;
 pub mod events;
 pub mod lengths;
 pub mod output;
+pub mod replicates;
 pub mod sampling;
 pub mod spec;
 pub mod truth;

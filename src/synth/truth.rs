@@ -56,8 +56,11 @@ pub struct SpeciesTruth {
     pub critical_length_um: CriticalLengthTruth,
     /// Population quantiles of f = η v0 (Monte Carlo).
     pub active_force_nN_per_um: Quartiles,
-    /// Γc·median(B)/median(Lc)³: what the paper's "insert the medians" estimate targets.
+    /// Γc·median(B)/median(Lc)³: the population's "insert the medians" value.
     pub active_force_from_medians_nN_per_um: f64,
+    /// Γc·median(B)/Lc³ with the logistic regression's estimand Lc: what the paper's
+    /// "insert the medians" estimate converges to on this generator.
+    pub active_force_logistic_nN_per_um: f64,
     /// Population quartiles of the tangential friction η∥ (lognormal closed form).
     pub friction_nNs_per_um2: Quartiles,
     /// What the two-regressor logistic regression's η converges to on this generator (as
@@ -155,6 +158,11 @@ pub fn species_truth(
             critical_gamma,
             b.median_Jm,
             lc_median,
+        ),
+        active_force_logistic_nN_per_um: active_force_nN_per_um(
+            critical_gamma,
+            b.median_Jm,
+            estimand.0,
         ),
         friction_nNs_per_um2: lognormal(eta.median_nNs_per_um2, eta.log_sd),
         friction_logistic_median_nNs_per_um2: estimand.2,

@@ -6,13 +6,14 @@
     bending_modulus:
       median_Jm: 2.0e-16
       log_sd: 0.25
+    friction:
+      median_nNs_per_um2: 0.5
+      log_sd: 0.6
     bending:
       filaments: 8
       tests: [2, 6]
     collisions:
       events: 200
-      critical_length_um: 190
-      critical_length_width_um: 25
       length_um: {median: 210, log_sd: 0.5, min_um: 40, max_um: 600}
       velocity_um_s: [1.5, 3.0]
       repeat_probability: 0.4

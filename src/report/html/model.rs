@@ -88,6 +88,8 @@ pub struct NumberRow {
     pub synthetic_truth: Option<Value>,
     /// The step (or results.json key) the reproduced value comes from.
     pub provenance_step: String,
+    /// Paper against reproduction (and truth against reproduction), or a claim's check.
+    pub verdict: Option<String>,
 }
 
 /// Whether a step was served from the cache or computed in this run.

@@ -45,6 +45,7 @@ struct NumberView<'a> {
     reproduced: String,
     truth: String,
     provenance_step: &'a str,
+    verdict: &'a str,
 }
 
 #[derive(Serialize)]
@@ -164,6 +165,7 @@ fn number_view(row: &NumberRow) -> Result<NumberView<'_>, ReportError> {
         reproduced: cell(&row.reproduced, "reproduced value")?,
         truth: cell(&row.synthetic_truth, "synthetic truth")?,
         provenance_step: &row.provenance_step,
+        verdict: row.verdict.as_deref().unwrap_or("—"),
     })
 }
 
@@ -293,6 +295,7 @@ mod tests {
                 reproduced: Some(Value::exact(30.57218)),
                 synthetic_truth: None,
                 provenance_step: "theory".into(),
+                verdict: None,
             }],
             accuracy: vec![panel("acc-kirchhoff", "error vs time")],
             run_summary: vec![RunRow {

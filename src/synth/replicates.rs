@@ -1,0 +1,85 @@
+//! Generator replicates of the bending comparison: how the two-sample p-value of figure 2b
+//! scatters when the stand-in's bending scene is drawn again with other seeds, so the report
+//! can say where the paper's p = 6.87·10⁻³ falls in that distribution instead of choosing a
+//! seed that matches it. Each replicate is the full chain — ramps from the bending scene,
+//! B per filament (`analysis::bending`), Mann–Whitney U (`analysis::comparison`) — at the
+//! spec's true pipette constant.
+
+use rayon::prelude::*;
+
+use super::bending::bending_csv;
+use super::spec::SyntheticSpec;
+use crate::analysis::bending::analyze_bending;
+use crate::analysis::comparison::compare_bending_moduli;
+use crate::dataset::schema::{BendingRow, Direction};
+
+/// Parses the generator's own bending.csv text (well formed by construction).
+fn rows(csv: &str) -> Result<Vec<BendingRow>, String> {
+    csv.lines()
+        .skip(1)
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            let num = |k: usize| f[k].parse::<f64>().map_err(|e| format!("{line}: {e}"));
+            Ok(BendingRow {
+                filament: f[0].to_string(),
+                measurement: f[1].to_string(),
+                direction: if f[2] == "push" {
+                    Direction::Push
+                } else {
+                    Direction::Retract
+                },
+                speed_um_s: num(3)?,
+                span_um: num(4)?,
+                deflection_um: num(5)?,
+                pipette_deflection_um: num(6)?,
+            })
+        })
+        .collect()
+}
+
+/// p-values of the first two species' comparison over `n` replicates (seeds `seed + 1 …
+/// seed + n`), in replicate order; replicates run in parallel, results do not depend on the
+/// thread count.
+pub fn bending_p_values(spec: &SyntheticSpec, n: usize) -> Result<Vec<f64>, String> {
+    if spec.species.len() < 2 {
+        return Err("the comparison needs two species".into());
+    }
+    let k = spec.pipette.spring_constant_nN_per_um;
+    (1..=n as u64)
+        .into_par_iter()
+        .map(|r| {
+            let seed = spec.seed.wrapping_add(r);
+            let fit = |s: &super::spec::SpeciesSpec| {
+                let (csv, _) = bending_csv(seed, k, &spec.scenes.bending, s);
+                analyze_bending(&rows(&csv)?, k).map_err(|e| e.to_string())
+            };
+            let (a, b) = (&spec.species[0], &spec.species[1]);
+            let c = compare_bending_moduli(&a.id, &fit(a)?, &b.id, &fit(b)?)
+                .map_err(|e| e.to_string())?;
+            Ok(c.p_value)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::spec::read_spec;
+
+    /// Replicate 0 would be the committed data; the replicates are other draws of the same
+    /// law: all p in (0, 1], not all equal, and the same at one thread as at two.
+    #[test]
+    fn replicates_scatter_and_are_deterministic() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/synthetic.yaml");
+        let spec = read_spec(&path).unwrap();
+        let p = bending_p_values(&spec, 12).unwrap();
+        assert!(p.iter().all(|v| *v > 0.0 && *v <= 1.0));
+        assert!(p.iter().any(|v| *v != p[0]));
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| bending_p_values(&spec, 12).unwrap());
+        assert_eq!(p, one);
+    }
+}
