@@ -273,7 +273,7 @@ fn ridge_offset(dk: &Darkness, p: [f64; 2], normal: [f64; 2], reach: f64) -> Opt
         })
         .collect();
     let peak = prof.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
-    if !(peak > 0.0) {
+    if peak.is_nan() || peak <= 0.0 {
         return None;
     }
     let half = 0.5 * peak;
@@ -317,7 +317,7 @@ pub fn extract_midline(
     }
     let dk = darkness(pixels, w, h, opts.smoothing_px);
     let peak = dk.d.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    if !(peak > 0.05) {
+    if peak.is_nan() || peak <= 0.05 {
         return Err(MidlineError::NoFilament);
     }
     let thr = opts.threshold_fraction as f32 * peak;
@@ -436,7 +436,7 @@ pub fn extract_midline(
 /// (module doc, step 5); ends at the border are kept.
 fn locate_ends(
     dk: &Darkness,
-    pts: &mut Vec<[f64; 2]>,
+    pts: &mut [[f64; 2]],
     thr: f64,
     half_width: f64,
     at_border: [bool; 2],
@@ -444,8 +444,8 @@ fn locate_ends(
     if pts.len() < 4 {
         return;
     }
-    for end in 0..2 {
-        if at_border[end] {
+    for (end, &border) in at_border.iter().enumerate() {
+        if border {
             continue;
         }
         if end == 1 {

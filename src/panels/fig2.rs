@@ -186,8 +186,15 @@ fn fig2b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
             "Box plot of the bending moduli of N = {n} individual filaments (points; each the \
              median of its 2–10 measurements). Box limits: first and third quartile; whiskers: \
              the last measurement within one inter-quartile distance of the box. p-value: {} \
-             (paper: 6.87×10⁻³).",
-            test
+             (paper: 6.87×10⁻³). B = Δx³/48 · ∂P/∂d with Δx = {} µm, {} (parameter \
+             `bending.span_um`; the 45 µm clear gap between the pillars would give 0.178 × B).",
+            test,
+            all.first().map_or(f64::NAN, |(_, b)| b.span_um),
+            if all.first().is_some_and(|(_, b)| b.span_from_parameter) {
+                "set in workflow.yaml"
+            } else {
+                "the span in bending.csv: the 80 µm pillar pitch of the stand-in"
+            }
         ),
         svg.map_err(fig)?,
     )

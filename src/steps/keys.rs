@@ -174,6 +174,11 @@ pub const BENDING_KRUSKAL_WALLIS_P_VALUE: &str =
     "comparison.bending_modulus.kruskal_wallis.p_value";
 pub const BENDING_KRUSKAL_WALLIS_DF: &str = "comparison.bending_modulus.kruskal_wallis.df";
 pub const BENDING_KRUSKAL_WALLIS_TEST: &str = "comparison.bending_modulus.kruskal_wallis.test";
+/// Generator replicates of the comparison (synthetic stand-in only).
+pub const P_REPLICATES_N: &str = "comparison.bending_modulus.replicates.n";
+pub const P_REPLICATES_MEDIAN: &str = "comparison.bending_modulus.replicates.median_p_value";
+pub const P_REPLICATES_PAPER_FRACTION: &str =
+    "comparison.bending_modulus.replicates.fraction_at_or_below_paper";
 
 pub const BEAD_CHAIN_ANALYTIC_LC: &str = "simulation.bead_chain.analytic_lc_sigma";
 pub const BEAD_CHAIN_THRESHOLD_LC: &str = "simulation.bead_chain.threshold_lc_sigma";

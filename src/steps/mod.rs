@@ -15,6 +15,7 @@ pub mod keys;
 pub mod kirchhoff;
 pub mod measure;
 pub mod profile_fits;
+pub mod replicates;
 pub mod theory;
 pub mod truth;
 
@@ -44,7 +45,8 @@ pub fn register(r: &mut Registry) {
         .register::<frames::RenderFrames>()
         .register::<frames::Midlines>()
         .register::<profile_fits::ProfileFits>()
-        .register::<profile_fits::ProfileFitAccuracy>();
+        .register::<profile_fits::ProfileFitAccuracy>()
+        .register::<replicates::BendingReplicates>();
 }
 
 /// The validated dataset: every defect is refused here, before any step runs (exit 2).
