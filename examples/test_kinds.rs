@@ -109,6 +109,7 @@ fn main() {
         registry,
         environment,
         report: None,
+        stamp: |_| String::new(),
     };
     std::process::exit(buckle::cli::main(app, std::env::args_os()));
 }

@@ -17,5 +17,6 @@ pub fn app() -> App {
         registry,
         environment: crate::steps::environment,
         report: Some(crate::report::render),
+        stamp: crate::report::stamp,
     }
 }

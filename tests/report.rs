@@ -102,6 +102,34 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     }
     assert!(!html.contains("<script"), "the report must carry no script");
     browser_check(dir.path(), &html_path);
+
+    // Nothing changed: nothing is rewritten (the report is a cached product).
+    let results_path = dir.path().join("reports/results.json");
+    let results = std::fs::read(&results_path).expect("results.json");
+    let o = buckle(dir.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("up to date"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&html_path).expect("report"), html);
+    // A product edited by hand is no longer up to date: it is written again.
+    std::fs::write(&html_path, "edited").expect("edit");
+    let o = buckle(dir.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("up to date"), "{}", stderr(&o));
+    // A run of one panel after the full run leaves the report and results.json whole (issue 17).
+    let o = buckle(dir.path(), &["run", "fig3b", "--force", "fig3b"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let after = std::fs::read_to_string(&html_path).expect("report");
+    for id in PANELS {
+        assert!(
+            after.contains(&format!("<figure id=\"{id}\"")),
+            "panel {id} lost by `buckle run fig3b`"
+        );
+    }
+    assert_eq!(
+        std::fs::read(&results_path).expect("results.json"),
+        results,
+        "results.json stays whole after a targeted run"
+    );
 }
 
 /// Chromium, where installed: load the report headless, fail on console messages (the report

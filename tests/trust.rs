@@ -342,6 +342,8 @@ fn two_cold_runs_give_byte_identical_cache_entries() {
     // ... and a second run (served from the cache) still draws them, saying which run
     // measured them
     let measured_by = record["run_id"].as_str().expect("run id").to_string();
+    // (an unchanged report is not rewritten: remove it, so this run renders it from the cache)
+    std::fs::remove_file(a.path().join("reports/index.html")).expect("rm report");
     let o = run(&buckle_bin(), a.path(), &["run", "kirchhoff_accuracy"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(a.path().join("reports/index.html")).expect("report");

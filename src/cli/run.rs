@@ -10,7 +10,9 @@ use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
 use crate::workflow::record::{KEEP_RUNS, save_run};
 use crate::workflow::slurm::Slurm;
-use crate::workflow::{App, Engine, Executor, Local, Outcome, RunOutcome, RunView, results};
+use crate::workflow::{
+    App, Engine, Executor, Local, Outcome, RunOutcome, RunView, products, results,
+};
 
 /// `--executor`.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -27,7 +29,7 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
             execute(app, common, targets, &slurm)?
         }
     };
-    finish(app, &project, &engine, &outcome)
+    finish(app, &project, &engine, outcome, targets)
 }
 
 /// A Slurm executor that re-invokes this binary with the same workflow, cache and `--set`
@@ -65,13 +67,21 @@ pub fn execute(
 ) -> Result<(Project, Engine, RunOutcome)> {
     let mut project = Project::locate(common)?;
     let engine = project.engine(common, app, Bind::Run)?;
-    let outcome = engine.run_with(targets, jobs(common), executor)?;
+    let outcome = engine.run_lazy(targets, jobs(common), executor)?;
     save_run(&project.runs_dir(), &outcome.record, KEEP_RUNS)?;
     Ok((project, engine, outcome))
 }
 
-/// Report errors, or write results.json and the HTML report; return the exit code.
-pub fn finish(app: App, project: &Project, engine: &Engine, outcome: &RunOutcome) -> Result<i32> {
+/// Report errors, or write results.json and the HTML report (unless they are the products of
+/// exactly these keys already, `workflow::products`); return the exit code. A targeted run
+/// writes them whole: what it did not compute comes from the cache where fresh there.
+pub fn finish(
+    app: App,
+    project: &Project,
+    engine: &Engine,
+    mut outcome: RunOutcome,
+    targets: &[String],
+) -> Result<i32> {
     let ran = outcome
         .record
         .steps
@@ -92,25 +102,48 @@ pub fn finish(app: App, project: &Project, engine: &Engine, outcome: &RunOutcome
         let input = outcome.errors.iter().any(|e| e.kind == ErrorKind::Input);
         return Ok(if input { 2 } else { 1 });
     }
-    let merged = results::with_provenance(results::merge(&outcome.artifacts)?, &engine.overrides)?;
+    if !targets.is_empty() {
+        engine.widen(&mut outcome)?;
+    }
+    let results_path = project.reports_dir.join("results.json");
+    let mut files = vec![results_path.clone()];
+    if app.report.is_some() {
+        files.push(project.reports_dir.join("index.html"));
+    }
+    let cache_root = engine.cache.root();
+    let products_key = products::key(&outcome, &engine.overrides, &(app.stamp)(&project.root));
+    // a step that ran (even with an unchanged key, `--force`) has new timings to report
+    if ran == 0 && products::up_to_date(cache_root, &products_key, &files) {
+        eprintln!(
+            "buckle: {ran} ran, {cached} cached, {:.2} s; {} and the report are up to date",
+            outcome.record.wall_s,
+            results_path.display()
+        );
+        return Ok(0);
+    }
+    // Written below: until both are, they are the products of no known key.
+    products::forget(cache_root);
+    let merged = results::with_provenance(results::merge(&outcome)?, &engine.overrides)?;
     let mut text =
         serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
     text.push('\n');
     if let Some(report) = app.report {
+        engine.load_all(&mut outcome)?;
         let view = RunView {
             engine,
-            outcome,
+            outcome: &outcome,
             results: &merged,
             data_dir: &project.data_dir,
         };
         let html = report(&view)?;
         atomic_write(&project.reports_dir.join("index.html"), html.as_bytes())?;
     }
-    atomic_write(&project.reports_dir.join("results.json"), text.as_bytes())?;
+    atomic_write(&results_path, text.as_bytes())?;
+    products::save(cache_root, &products_key, &files)?;
     eprintln!(
         "buckle: {ran} ran, {cached} cached, {:.2} s; wrote {}",
         outcome.record.wall_s,
-        project.reports_dir.join("results.json").display()
+        results_path.display()
     );
     Ok(0)
 }

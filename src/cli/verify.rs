@@ -133,7 +133,7 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
     }
     let common = &common;
     let (project, engine, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
-    let code = finish(app, &project, &engine, &outcome)?;
+    let code = finish(app, &project, &engine, outcome, &[])?;
     if code != 0 {
         return Ok(code);
     }

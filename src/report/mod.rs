@@ -18,6 +18,12 @@ use crate::workflow::Outcome;
 use crate::workflow::RunView;
 
 /// Render reports/index.html.
+/// What the report shows of the code beyond the steps' keys: the version, git commit and dirty
+/// flag of the project at `root` (the app's stamp, part of the products key).
+pub fn stamp(root: &std::path::Path) -> String {
+    code_version::describe(Some(root))
+}
+
 pub fn render(view: &RunView) -> Result<String> {
     let dataset = crate::steps::data::dataset_of(view.engine)?;
     let source = match dataset.manifest.source.kind {

@@ -19,6 +19,10 @@ pub struct App {
     pub environment: fn(&Path) -> Result<Arc<dyn Any + Send + Sync>>,
     /// Render reports/index.html from a finished run (None: no report).
     pub report: Option<fn(&RunView) -> Result<String>>,
+    /// What the report shows of a run beyond its steps' keys (the code version with its dirty
+    /// flag), given the project root: part of the products key (`workflow::products`), so a
+    /// commit re-renders a report that names the commit.
+    pub stamp: fn(&Path) -> String,
 }
 
 /// What a report builder sees after a successful run.

@@ -170,6 +170,18 @@ impl Cache {
             .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))
     }
 
+    /// Verify every file of entry `key` against its manifest (BLAKE3 over the bytes, nothing
+    /// decoded) and return its summary: what a run needs of an entry it does not compute from.
+    pub fn check(&self, key: &str) -> std::result::Result<Summary, LoadError> {
+        let manifest = self.manifest(key)?;
+        for name in manifest.files.keys().filter(|n| n.as_str() != SUMMARY_FILE) {
+            self.verified(key, &manifest, name)?;
+        }
+        let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
+        serde_json::from_slice(&bytes)
+            .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))
+    }
+
     /// Load and verify a whole entry.
     pub fn load(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
         let manifest = self.manifest(key)?;

@@ -14,6 +14,7 @@ use super::kind::{self, Registry};
 use super::plan::{self, PlanRow};
 use super::spec::Spec;
 use super::stat_cache::StatCache;
+use super::suggest;
 use crate::error::{Error, Result};
 
 /// What steps read beyond their inputs (the app's validated dataset), by downcast.
@@ -182,12 +183,14 @@ impl Engine {
             .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
         let value = serde_json::to_value(&value)
             .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
-        let step = self
-            .spec
-            .steps
-            .iter_mut()
-            .find(|s| s.id == step_id)
-            .ok_or_else(|| Error::input(format!("--set '{assignment}': no step '{step_id}'")))?;
+        let Some(step) = self.spec.steps.iter().position(|s| s.id == step_id) else {
+            let hint =
+                suggest::did_you_mean(step_id, self.spec.steps.iter().map(|s| s.id.as_str()));
+            return Err(Error::input(format!(
+                "--set '{assignment}': no step '{step_id}'{hint}"
+            )));
+        };
+        let step = &mut self.spec.steps[step];
         let kind = self
             .registry
             .get(&step.kind)
@@ -204,9 +207,19 @@ impl Engine {
                 .ok_or_else(bad)?;
         }
         *slot = value;
-        step.params = kind
-            .check_params(&params)
-            .map_err(|e| Error::input(format!("--set '{assignment}': {e}")))?;
+        step.params = kind.check_params(&params).map_err(|e| {
+            // The canonical params name every field: a misspelt one gets a suggestion.
+            let first = path.split('.').next().unwrap_or(path);
+            let known = step
+                .params
+                .as_object()
+                .map(|m| m.keys().map(String::as_str));
+            let hint = match known {
+                Some(k) if step.params.get(first).is_none() => suggest::did_you_mean(first, k),
+                _ => String::new(),
+            };
+            Error::input(format!("--set '{assignment}': {e}{hint}"))
+        })?;
         // The value as the kind reads it (after its own canonicalisation).
         let applied = path
             .split('.')

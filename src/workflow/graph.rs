@@ -3,6 +3,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::spec::{Per, Spec, need_step};
+use super::suggest;
 use crate::error::{Error, Result};
 
 /// One runnable unit: a step, or one species' copy of a `per: species` step.
@@ -139,12 +140,17 @@ impl Graph {
         if let Some(p) = self.panels.get(target) {
             return Ok(p.clone());
         }
-        let mut known: Vec<&str> = spec.steps.iter().map(|s| s.id.as_str()).collect();
-        known.extend(self.panels.keys().map(String::as_str));
-        Err(Error::input(format!(
-            "unknown target '{target}' (steps and panels: {})",
-            known.join(", ")
-        )))
+        let known = spec
+            .steps
+            .iter()
+            .map(|s| s.id.as_str())
+            .chain(self.panels.keys().map(String::as_str))
+            .chain(self.index.keys().map(String::as_str));
+        let hint = match suggest::closest(target, known) {
+            Some(c) => format!("did you mean '{c}'?"),
+            None => "`buckle plan` lists the instances, `buckle dag` the steps".to_string(),
+        };
+        Err(Error::input(format!("unknown target '{target}'; {hint}")))
     }
 
     /// The targets and everything upstream of them, in topological order. No targets: all.

@@ -20,6 +20,7 @@ pub mod key;
 pub mod kind;
 pub mod memory;
 pub mod plan;
+pub mod products;
 mod progress;
 pub mod record;
 pub mod results;
@@ -29,6 +30,7 @@ pub mod seed;
 pub mod slurm;
 pub mod spec;
 pub mod stat_cache;
+pub mod suggest;
 
 pub use app::{App, RunView};
 pub use artifact::{Artifact, Measurements, Summary, Table};

@@ -1,19 +1,20 @@
 //! `results.json`: every step's dotted result keys merged into one nested, sorted document.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
 
 use serde_json::{Map, Value};
 
-use super::artifact::Artifact;
+use super::run::RunOutcome;
 use crate::error::{Error, Result};
 
 /// Merge `species.x.critical_length_um.median`-style keys into nested objects. Two steps
 /// claiming the same key, or a key that is both a number and an object, is a workflow bug.
-pub fn merge(artifacts: &BTreeMap<String, Arc<Artifact>>) -> Result<Value> {
+pub fn merge(outcome: &RunOutcome) -> Result<Value> {
     let mut flat: BTreeMap<&str, (&str, &Value)> = BTreeMap::new();
-    for (id, a) in artifacts {
-        for (k, v) in &a.results {
+    let decoded = outcome.artifacts.iter().map(|(id, a)| (id, &a.results));
+    let summarised = outcome.summaries.iter().map(|(id, s)| (id, &s.results));
+    for (id, results) in decoded.chain(summarised) {
+        for (k, v) in results {
             if let Some((other, _)) = flat.insert(k.as_str(), (id.as_str(), v)) {
                 return Err(Error::failed(format!(
                     "result key '{k}' is written by both {other} and {id}"

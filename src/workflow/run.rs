@@ -4,7 +4,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
-use super::artifact::Artifact;
+use super::artifact::{Artifact, Summary};
 use super::cache;
 use super::code;
 use super::engine::Engine;
@@ -17,8 +17,12 @@ use crate::error::{Error, Result};
 /// The outcome of [`Engine::run`].
 pub struct RunOutcome {
     pub rows: Vec<PlanRow>,
-    /// Instance id → artifact, for every instance of the closure that has one.
+    /// Instance id → artifact, for every instance of the closure that has one (after
+    /// [`Engine::run_lazy`]: those computed and those loaded as inputs; see `summaries`).
     pub artifacts: BTreeMap<String, Arc<Artifact>>,
+    /// Instance id → summary of the cached entries [`Engine::run_lazy`] verified but did not
+    /// decode (no step that ran needed them); [`Engine::load_all`] loads them.
+    pub summaries: BTreeMap<String, Summary>,
     pub record: RunRecord,
     pub errors: Vec<Error>,
 }
@@ -29,9 +33,72 @@ impl Engine {
         self.run_with(targets, jobs, &Local)
     }
 
-    /// Run what `targets` need with the given executor. Holds the cache lock throughout; the
-    /// executor's jobs write entries without it (entries are keyed and renamed into place).
+    /// Run what `targets` need with the given executor, every artifact of the closure loaded.
     pub fn run_with(
+        &self,
+        targets: &[String],
+        jobs: usize,
+        executor: &dyn Executor,
+    ) -> Result<RunOutcome> {
+        let mut outcome = self.run_lazy(targets, jobs, executor)?;
+        self.load_all(&mut outcome)?;
+        Ok(outcome)
+    }
+
+    /// Widen a targeted run's outcome to the whole workflow, as far as the cache holds it: every
+    /// other instance whose entry is fresh joins (verified, as a summary), so results.json and
+    /// the report stay whole after `buckle run fig3b`; instances never computed stay absent.
+    pub fn widen(&self, outcome: &mut RunOutcome) -> Result<()> {
+        let rows = self.plan(&[])?;
+        for r in &rows {
+            if r.state != State::Fresh
+                || outcome.artifacts.contains_key(&r.id)
+                || outcome.summaries.contains_key(&r.id)
+            {
+                continue;
+            }
+            // an entry that fails verification is left out here and recomputed by the next
+            // run that needs it
+            if let Ok(summary) = self.cache.check(&r.key) {
+                outcome.summaries.insert(r.id.clone(), summary);
+            }
+        }
+        let present: BTreeSet<&String> = outcome
+            .artifacts
+            .keys()
+            .chain(outcome.summaries.keys())
+            .collect();
+        outcome.rows = rows
+            .into_iter()
+            .filter(|r| present.contains(&r.id))
+            .collect();
+        Ok(())
+    }
+
+    /// Decode the cached entries a lazy run only verified (for the report).
+    pub fn load_all(&self, outcome: &mut RunOutcome) -> Result<()> {
+        let pending = std::mem::take(&mut outcome.summaries);
+        for r in outcome.rows.iter().filter(|r| pending.contains_key(&r.id)) {
+            let a = self.cache.load(&r.key).map_err(|e| {
+                Error::failed(format!(
+                    "cache entry of {} changed during the run: {}",
+                    r.id,
+                    match e {
+                        cache::LoadError::Missing => "it vanished".to_string(),
+                        cache::LoadError::Corrupt(why) => why,
+                    }
+                ))
+            })?;
+            outcome.artifacts.insert(r.id.clone(), Arc::new(a));
+        }
+        Ok(())
+    }
+
+    /// Run what `targets` need with the given executor. Every cached entry of the closure is
+    /// verified (checksums), but only those a step that runs reads are decoded: a run with
+    /// nothing to compute decodes nothing. Holds the cache lock throughout; the executor's jobs
+    /// write entries without it (entries are keyed and renamed into place).
+    pub fn run_lazy(
         &self,
         targets: &[String],
         jobs: usize,
@@ -49,45 +116,79 @@ impl Engine {
         };
         let rows = self.plan(targets)?;
         let mut available = BTreeMap::new();
+        let mut summaries = BTreeMap::new();
         let mut to_run = BTreeSet::new();
         let mut records = Vec::new();
         let mut corrupt_entries = Vec::new();
+        let mut corrupt = |r: &PlanRow, e: cache::LoadError, to_run: &mut BTreeSet<usize>| {
+            let why = match e {
+                cache::LoadError::Missing => "entry vanished".to_string(),
+                cache::LoadError::Corrupt(why) => why,
+            };
+            eprintln!(
+                "buckle: cache entry of {} failed verification ({why}); recomputing",
+                r.id
+            );
+            self.cache.discard(&r.key);
+            corrupt_entries.push(format!("{}: {why}", r.id));
+            to_run.insert(r.index);
+        };
+        let mut checked = BTreeMap::new();
         for r in &rows {
             if r.state != State::Fresh {
                 to_run.insert(r.index);
                 continue;
             }
             let t = Instant::now();
+            match self.cache.check(&r.key) {
+                Ok(summary) => {
+                    summaries.insert(r.index, summary);
+                    checked.insert(r.index, t.elapsed().as_secs_f64());
+                }
+                Err(e) => corrupt(r, e, &mut to_run),
+            }
+        }
+        // Decode the cached inputs of what will run; an entry that fails now is recomputed,
+        // and then its own inputs are needed too.
+        let row_of: BTreeMap<usize, &PlanRow> = rows.iter().map(|r| (r.index, r)).collect();
+        let mut wanted: Vec<usize> = to_run
+            .iter()
+            .flat_map(|&i| self.graph.instances[i].needs.iter().copied())
+            .collect();
+        while let Some(i) = wanted.pop() {
+            if to_run.contains(&i) || available.contains_key(&i) {
+                continue;
+            }
+            let Some(r) = row_of.get(&i) else { continue };
+            let t = Instant::now();
             match self.cache.load(&r.key) {
                 Ok(a) => {
-                    available.insert(r.index, Arc::new(a));
-                    records.push(StepRecord {
-                        id: r.id.clone(),
-                        kind: r.parts.kind.clone(),
-                        outcome: Outcome::Cached,
-                        key: r.key.clone(),
-                        wall_s: t.elapsed().as_secs_f64(),
-                        cpu_s: 0.0,
-                        peak_bytes: 0,
-                        error: None,
-                        touched: vec![],
-                        measurements: BTreeMap::new(),
-                    });
+                    available.insert(i, Arc::new(a));
+                    summaries.remove(&i);
+                    *checked.entry(i).or_default() += t.elapsed().as_secs_f64();
                 }
                 Err(e) => {
-                    let why = match e {
-                        cache::LoadError::Missing => "entry vanished".to_string(),
-                        cache::LoadError::Corrupt(why) => why,
-                    };
-                    eprintln!(
-                        "buckle: cache entry of {} failed verification ({why}); recomputing",
-                        r.id
-                    );
-                    self.cache.discard(&r.key);
-                    corrupt_entries.push(format!("{}: {why}", r.id));
-                    to_run.insert(r.index);
+                    summaries.remove(&i);
+                    checked.remove(&i);
+                    corrupt(r, e, &mut to_run);
+                    wanted.extend(self.graph.instances[i].needs.iter().copied());
                 }
             }
+        }
+        for (i, wall_s) in &checked {
+            let r = row_of[i];
+            records.push(StepRecord {
+                id: r.id.clone(),
+                kind: r.parts.kind.clone(),
+                outcome: Outcome::Cached,
+                key: r.key.clone(),
+                wall_s: *wall_s,
+                cpu_s: 0.0,
+                peak_bytes: 0,
+                error: None,
+                touched: vec![],
+                measurements: BTreeMap::new(),
+            });
         }
         let run_id = run_id(started_unix_s, std::process::id());
         let exec = executor.execute(self, &rows, &to_run, available, jobs, &run_id);
@@ -108,9 +209,14 @@ impl Engine {
             overrides: self.overrides.clone(),
             source_fingerprint: code::source_fingerprint().to_string(),
         };
+        let summaries = summaries
+            .into_iter()
+            .map(|(i, s)| (self.graph.instances[i].id.clone(), s))
+            .collect();
         Ok(RunOutcome {
             rows,
             artifacts,
+            summaries,
             record,
             errors: exec.errors,
         })
@@ -182,6 +288,7 @@ impl Engine {
         Ok(RunOutcome {
             rows,
             artifacts,
+            summaries: BTreeMap::new(),
             record,
             errors: exec.errors,
         })
