@@ -28,7 +28,8 @@ best() { # best wall time (s) of 5 runs of "$@" in $PWD, and the peak RSS (KB) o
     if awk "BEGIN{exit !($t < $b)}"; then b=$t; fi
   done
   local m
-  m=$({ /usr/bin/time -f "%M" "$@" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
+  /usr/bin/time -o "$chain/rss" -f "%M" "$@" >/dev/null 2>&1
+  m=$(tail -1 "$chain/rss")
   echo "$b $m"
 }
 read -r bt bm < <(cd "$root" && best "$buckle" run)

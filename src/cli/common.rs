@@ -23,3 +23,15 @@ pub struct Common {
     #[arg(long, global = true)]
     pub jobs: Option<usize>,
 }
+
+/// Write `text` to stdout. A reader that closed the pipe (`buckle plan | head -1`) wanted no
+/// more: that ends the output quietly, as for `cat`, instead of panicking in `println!`.
+pub fn print_stdout(text: &str) -> crate::error::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(crate::error::Error::failed(format!("stdout: {e}"))),
+    }
+}

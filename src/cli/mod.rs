@@ -5,9 +5,12 @@ mod clean;
 mod common;
 mod dag;
 mod data;
+mod diff;
+mod gc;
 mod plan;
 pub mod project;
 pub mod run;
+mod show;
 mod simulate;
 mod verify;
 
@@ -107,8 +110,41 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Remove the cache.
+    /// Remove the cache (all of it; `gc` removes only what the workflow can no longer reach).
     Clean {
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Print a cached step output: the artifact as JSON, its results, or one table (CSV on
+    /// stdout, or Parquet with --out).
+    Show {
+        /// An instance id (`logistic/oscillatoria_lutea`, `kirchhoff_sweep`).
+        instance: String,
+        #[arg(long, value_enum, default_value = "json")]
+        format: show::ShowFormat,
+        /// One of the artifact's tables (`buckle show X` lists their names).
+        #[arg(long)]
+        table: Option<String>,
+        /// With --table: write the table to this Parquet file instead of CSV on stdout.
+        #[arg(long, requires = "table")]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Remove the cache entries the workflow as it stands (with any --set) cannot reach.
+    Gc {
+        /// List the unreachable entries and their size; remove nothing.
+        #[arg(long)]
+        dry_run: bool,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Compare two recorded runs: overrides, code, steps whose keys differ, changed results.
+    Diff {
+        /// A run id (or unique prefix) from .buckle/runs/; default: the second newest run.
+        a: Option<String>,
+        /// Another run id; default: the newest run.
+        b: Option<String>,
         #[command(flatten)]
         common: Common,
     },
@@ -159,6 +195,22 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             common,
         } => verify::verify(app, &common, bless, reuse_cache),
         Command::Clean { common } => clean::clean(&common),
+        Command::Show {
+            instance,
+            format,
+            table,
+            out,
+            common,
+        } => show::show(
+            app,
+            &common,
+            &instance,
+            format,
+            table.as_deref(),
+            out.as_deref(),
+        ),
+        Command::Gc { dry_run, common } => gc::gc(app, &common, dry_run),
+        Command::Diff { a, b, common } => diff::diff(&common, a.as_deref(), b.as_deref()),
         Command::Simulate { scene, out, json } => {
             simulate::simulate_cmd(&scene, out.as_deref(), json)
         }

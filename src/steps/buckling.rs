@@ -16,7 +16,13 @@ use crate::analysis::velocity_logistic::{
 };
 use crate::dataset::load::BUCKLING_FILE;
 use crate::error::Result;
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
+
+/// Most bootstrap replicates a run accepts: 10⁵ refits take minutes; 10¹² would never end.
+pub const MAX_REPLICATES: usize = 100_000;
+/// Most points of a curve or grid a figure can use.
+const MAX_POINTS: usize = 100_000;
 
 fn buckling_file(species: Option<&str>) -> Vec<String> {
     species
@@ -60,6 +66,18 @@ impl StepKind for BucklingLogistic {
     const NAME: &'static str = "buckling_logistic";
     // 2: bootstrap replicates solved by Newton on aggregated cells.
     const VERSION: u32 = 2;
+
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("bootstrap", p.bootstrap, 1..=MAX_REPLICATES)?;
+        bounded("curve_points", p.curve_points, 2..=MAX_POINTS)?;
+        if !(p.bin_width_um.is_finite() && p.bin_width_um > 0.0) {
+            return Err(format!(
+                "bin_width_um = {} must be a positive length",
+                p.bin_width_um
+            ));
+        }
+        Ok(())
+    }
 
     fn reads(_: &BucklingParams, species: Option<&str>) -> Vec<String> {
         buckling_file(species)
@@ -137,6 +155,11 @@ impl StepKind for VelocityLogistic {
     const NAME: &'static str = "velocity_logistic";
     // 2: bootstrap replicates solved by Newton on aggregated cells.
     const VERSION: u32 = 2;
+
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("bootstrap", p.bootstrap, 1..=MAX_REPLICATES)?;
+        bounded("grid_points", p.grid_points, 2..=MAX_POINTS)
+    }
 
     fn reads(_: &VelocityParams, species: Option<&str>) -> Vec<String> {
         buckling_file(species)

@@ -27,6 +27,7 @@ use crate::profile_fit::{EventFit, EventInput, FitOptions, ProfileModel, fit_eve
 use crate::stats::quantile;
 use crate::synth::EVENTS_TRUTH_FILE;
 use crate::synth::events::TrackedEvents;
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct ProfileFits;
@@ -98,6 +99,11 @@ impl StepKind for ProfileFits {
     type Output = ProfileFitsOutput;
     const NAME: &'static str = "profile_fits";
     const VERSION: u32 = 2;
+
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        // each refit is a full profile fit of every event: a thousand take hours already
+        bounded("bootstrap", p.bootstrap, 1..=1_000)
+    }
 
     fn reads(_: &ProfileFitParams, species: Option<&str>) -> Vec<String> {
         species

@@ -174,8 +174,20 @@ impl Cache {
     /// decoded) and return its summary: what a run needs of an entry it does not compute from.
     pub fn check(&self, key: &str) -> std::result::Result<Summary, LoadError> {
         let manifest = self.manifest(key)?;
-        for name in manifest.files.keys().filter(|n| n.as_str() != SUMMARY_FILE) {
-            self.verified(key, &manifest, name)?;
+        for (name, want) in manifest
+            .files
+            .iter()
+            .filter(|(n, _)| n.as_str() != SUMMARY_FILE)
+        {
+            // streamed: a no-op run holds no table in memory to check it
+            let path = self.entry_dir(key).join(name);
+            let mut h = blake3::Hasher::new();
+            File::open(&path)
+                .and_then(|mut f| std::io::copy(&mut f, &mut h))
+                .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
+            if &h.finalize().to_hex().to_string() != want {
+                return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
+            }
         }
         let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
         serde_json::from_slice(&bytes)
@@ -301,6 +313,46 @@ impl Cache {
             &dir.join(format!("{}.json", escape_instance(instance))),
             &bytes,
         )
+    }
+
+    /// The key of every entry folder, complete or not, sorted.
+    pub fn entry_keys(&self) -> Vec<String> {
+        let mut keys: Vec<String> = fs::read_dir(self.root.join("entries"))
+            .map(|rd| {
+                rd.flatten()
+                    .filter(|e| e.path().is_dir())
+                    .filter_map(|e| e.file_name().to_str().map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default();
+        keys.sort();
+        keys
+    }
+
+    /// Bytes on disk of entry `key` and its measurements.
+    pub fn entry_bytes(&self, key: &str) -> u64 {
+        let files = fs::read_dir(self.entry_dir(key))
+            .map(|rd| {
+                rd.flatten()
+                    .filter_map(|e| e.metadata().ok())
+                    .map(|m| m.len())
+                    .sum()
+            })
+            .unwrap_or(0);
+        files + fs::metadata(self.measurements_path(key)).map_or(0, |m| m.len())
+    }
+
+    /// Remove entry `key` and its measurements (`buckle gc`).
+    pub fn remove(&self, key: &str) -> Result<()> {
+        let dir = self.entry_dir(key);
+        if dir.exists() {
+            fs::remove_dir_all(&dir)?;
+        }
+        let m = self.measurements_path(key);
+        if m.exists() {
+            fs::remove_file(m)?;
+        }
+        Ok(())
     }
 
     /// Remove everything.

@@ -103,8 +103,31 @@ pub trait StepKind: Send + Sync + 'static {
     fn reads(_params: &Self::Params, _species: Option<&str>) -> Vec<String> {
         Vec::new()
     }
+    /// Bounds the params' values must keep beyond their types (a replicate count a run can
+    /// finish), checked where the workflow is parsed and for every `--set`: the message names
+    /// the parameter and its range (see [`bounded`]).
+    fn check(_params: &Self::Params) -> std::result::Result<(), String> {
+        Ok(())
+    }
     /// Compute. Everything random must come from `ctx.rng()`.
     fn run(params: &Self::Params, ctx: &StepContext) -> Result<StepOutput<Self::Output>>;
+}
+
+/// `Err("name = v is out of range lo..=hi")` unless `lo <= v <= hi`.
+pub fn bounded<T: PartialOrd + std::fmt::Display>(
+    name: &str,
+    value: T,
+    range: std::ops::RangeInclusive<T>,
+) -> std::result::Result<(), String> {
+    if range.contains(&value) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{name} = {value} is out of range {}..={}",
+            range.start(),
+            range.end()
+        ))
+    }
 }
 
 /// The object-safe face of a [`StepKind`], as the engine stores it.
@@ -157,12 +180,14 @@ impl<K: StepKind> DynKind for Registered<K> {
         d: &mut dyn erased_serde::Deserializer<'_>,
     ) -> std::result::Result<Value, erased_serde::Error> {
         let p: K::Params = erased_serde::deserialize(d)?;
+        K::check(&p).map_err(serde::de::Error::custom)?;
         let yaml = serde_yaml::to_value(&p).map_err(serde::de::Error::custom)?;
         reject_non_finite(&yaml).map_err(serde::de::Error::custom)?;
         serde_json::to_value(&p).map_err(serde::de::Error::custom)
     }
     fn check_params(&self, params: &Value) -> std::result::Result<Value, String> {
         let p = typed::<K>(params)?;
+        K::check(&p)?;
         serde_json::to_value(&p).map_err(|e| e.to_string())
     }
     fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String> {

@@ -134,18 +134,29 @@ impl Engine {
             to_run.insert(r.index);
         };
         let mut checked = BTreeMap::new();
-        for r in &rows {
-            if r.state != State::Fresh {
-                to_run.insert(r.index);
-                continue;
-            }
-            let t = Instant::now();
-            match self.cache.check(&r.key) {
-                Ok(summary) => {
-                    summaries.insert(r.index, summary);
-                    checked.insert(r.index, t.elapsed().as_secs_f64());
+        // Checksums of the fresh entries, read in parallel (the order of the results, and so
+        // of everything after, is the plan's).
+        let checks: Vec<_> = {
+            use rayon::prelude::*;
+            rows.par_iter()
+                .map(|r| {
+                    (r.state == State::Fresh).then(|| {
+                        let t = Instant::now();
+                        (self.cache.check(&r.key), t.elapsed().as_secs_f64())
+                    })
+                })
+                .collect()
+        };
+        for (r, check) in rows.iter().zip(checks) {
+            match check {
+                None => {
+                    to_run.insert(r.index);
                 }
-                Err(e) => corrupt(r, e, &mut to_run),
+                Some((Ok(summary), wall_s)) => {
+                    summaries.insert(r.index, summary);
+                    checked.insert(r.index, wall_s);
+                }
+                Some((Err(e), _)) => corrupt(r, e, &mut to_run),
             }
         }
         // Decode the cached inputs of what will run; an entry that fails now is recomputed,

@@ -381,6 +381,24 @@ impl<'de> DeserializeSeed<'de> for StepSeed<'_> {
     }
 }
 
+/// A step id names cache state files, report anchors and (with a species) instance ids
+/// `step/species`: letters, digits, `_` and `-`, starting with a letter, at most 64 long, so
+/// it can never be a path (`../x`) or look like an instance (`a/b`).
+fn valid_step_id(id: &str) -> std::result::Result<(), String> {
+    let ok_char = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if id.is_empty()
+        || id.len() > 64
+        || !id.starts_with(|c: char| c.is_ascii_alphabetic())
+        || !id.chars().all(ok_char)
+    {
+        return Err(format!(
+            "step id '{id}' is not allowed: use letters, digits, '_' and '-', starting with a \
+             letter (at most 64)"
+        ));
+    }
+    Ok(())
+}
+
 impl<'de> Visitor<'de> for StepSeed<'_> {
     type Value = Value;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
@@ -397,6 +415,9 @@ impl<'de> Visitor<'de> for StepSeed<'_> {
                     let id: String = map.next_value()?;
                     if check.locate.as_deref() == Some(id.as_str()) {
                         return Err(de::Error::custom("located"));
+                    }
+                    if check.locate.is_none() {
+                        valid_step_id(&id).map_err(de::Error::custom)?;
                     }
                     if check.locate.is_none() && !check.seen.borrow_mut().insert(id.clone()) {
                         return Err(de::Error::custom(format!("duplicate step id '{id}'")));

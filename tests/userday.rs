@@ -1,0 +1,167 @@
+//! The user's day (issue 17) through the binary: intermediates in hand (`show`, Parquet that
+//! polars reads), a cache that can be pruned without losing what is current (`gc`), two runs
+//! compared (`diff`), and output that survives a closed pipe.
+
+mod common;
+
+use std::process::{Command, Stdio};
+
+use common::{buckle_bin, paper_project as project, run, stderr, stdout};
+use polars::prelude::{ParquetReader, SerReader};
+
+const LOGISTIC: &str = "logistic/oscillatoria_lutea";
+
+#[test]
+fn show_prints_a_cached_output_as_json_and_a_table_as_parquet() {
+    let p = project();
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &[
+            "run",
+            LOGISTIC,
+            "kirchhoff_sweep",
+            "--set",
+            "logistic.bootstrap=20",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &[
+            "show",
+            LOGISTIC,
+            "--format",
+            "json",
+            "--set",
+            "logistic.bootstrap=20",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(doc["instance"], LOGISTIC);
+    assert_eq!(doc["kind"], "buckling_logistic");
+    assert!(doc["record"].is_object(), "{doc}");
+    let median = &doc["results"]["species.oscillatoria_lutea.critical_length_um.median"];
+    assert!(median.as_f64().is_some_and(|v| v > 0.0), "{doc}");
+
+    // Without the override the entry is not the one the workflow now produces: refused.
+    let o = run(&buckle_bin(), p.path(), &["show", LOGISTIC]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no fresh entry"), "{}", stderr(&o));
+    let o = run(&buckle_bin(), p.path(), &["show", "logistic"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("per species"), "{}", stderr(&o));
+
+    // The profile library is a table: it reads back in polars, as the cache holds it.
+    let o = run(&buckle_bin(), p.path(), &["show", "kirchhoff_sweep"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    let table = doc["tables"][0].as_str().expect("a table").to_string();
+    let out = p.path().join("library.parquet");
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &[
+            "show",
+            "kirchhoff_sweep",
+            "--table",
+            &table,
+            "--out",
+            out.to_str().expect("utf8"),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let df = ParquetReader::new(std::fs::File::open(&out).expect("parquet"))
+        .finish()
+        .expect("polars reads it");
+    assert!(df.height() > 0 && df.width() > 1, "{df:?}");
+}
+
+#[test]
+fn gc_removes_only_what_the_workflow_cannot_reach() {
+    let p = project();
+    for b in ["20", "21", "22"] {
+        let set = format!("logistic.bootstrap={b}");
+        let o = run(&buckle_bin(), p.path(), &["run", LOGISTIC, "--set", &set]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let o = run(&buckle_bin(), p.path(), &["run", LOGISTIC]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let entries = || {
+        std::fs::read_dir(p.path().join(".buckle/cache/entries"))
+            .expect("entries")
+            .count()
+    };
+    let before = entries();
+    let o = run(&buckle_bin(), p.path(), &["gc", "--dry-run"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let listed = stdout(&o).lines().count();
+    assert_eq!(listed, 3, "the three --set entries: {}", stdout(&o));
+    assert!(stdout(&o).contains("buckling_logistic"), "{}", stdout(&o));
+    assert_eq!(entries(), before, "a dry run removes nothing");
+    let o = run(&buckle_bin(), p.path(), &["gc"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(entries(), before - 3);
+    let o = run(&buckle_bin(), p.path(), &["plan", LOGISTIC, "--json"]);
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).expect("plan json");
+    assert!(
+        rows.iter().all(|r| r["state"] == "fresh"),
+        "still all fresh after gc: {rows:?}"
+    );
+}
+
+#[test]
+fn diff_names_the_parameter_and_the_changed_results() {
+    let bending = "bending/oscillatoria_lutea";
+    let p = project();
+    let o = run(&buckle_bin(), p.path(), &["run", bending]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // run ids have a one-second resolution: the second run must sort after the first
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["run", bending, "--set", "bending.span_um=45"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&buckle_bin(), p.path(), &["diff"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("param   bending.span_um: (unset) -> 45"),
+        "{text}"
+    );
+    assert!(text.contains(&format!("step    {bending}: key")), "{text}");
+    assert!(
+        text.contains("result  species.oscillatoria_lutea.bending_modulus_Jm.median:"),
+        "{text}"
+    );
+    assert!(
+        !text.contains("step    calibration"),
+        "unchanged steps are not listed: {text}"
+    );
+}
+
+#[test]
+fn a_closed_pipe_ends_output_quietly() {
+    let p = project();
+    let mut child = Command::new(buckle_bin())
+        .arg("plan")
+        .current_dir(p.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Close the read end at once, as `head -0` would.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}
