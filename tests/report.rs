@@ -92,7 +92,6 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
         "synthetic stand-in for doi:10.17617",
         "Dataset hash",
         "id=\"numbers\"",
-        "30.57",
         "id=\"acc-kirchhoff\"",
         "Parameter hash: <code>blake3:",
         "buckling.csv</code>",
@@ -101,6 +100,32 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
         assert!(html.contains(needle), "report lacks {needle:?}");
     }
     assert!(!html.contains("<script"), "the report must carry no script");
+    // The reproduced Γc cell (not the paper's column) shows the computed root, to its digits.
+    let results: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(dir.path().join("reports/results.json")).expect("results.json"),
+    )
+    .expect("json");
+    let computed = results["theory"]["critical_gamma"]
+        .as_f64()
+        .expect("Γc computed");
+    let row = html
+        .split("<tr>")
+        .find(|r| r.contains("Critical activity Γc"))
+        .expect("a Γc row in the numbers table");
+    let cells: Vec<&str> = row
+        .split("<td class=\"num\">")
+        .skip(1)
+        .map(|c| c.split('<').next().unwrap_or(""))
+        .collect();
+    let shown: f64 = cells
+        .get(1)
+        .and_then(|c| c.trim().parse().ok())
+        .unwrap_or_else(|| panic!("reproduced Γc cell in {row}"));
+    let decimals = cells[1].trim().split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    assert!(
+        (shown - computed).abs() <= 0.5 * 10f64.powi(-decimals) + 1e-12,
+        "reproduced cell {shown} against computed {computed}"
+    );
     browser_check(dir.path(), &html_path);
 
     // Nothing changed: nothing is rewritten (the report is a cached product).

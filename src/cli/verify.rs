@@ -7,6 +7,12 @@
 //! key where `*` stands for one segment; the most specific (fewest `*`) matching pattern wins.
 //! A number passes when |actual − ref| ≤ abs + rel·|ref|; strings and booleans must be equal;
 //! keys missing on either side are drift (new keys are blessed deliberately, with `--bless`).
+//!
+//! The reference is a regression snapshot blessed from the code itself (not an independent
+//! check: those are the tests). So that it still catches a change, the default tolerance may
+//! have no absolute part (an `abs` of 1e-12 is 7000 times a bending modulus of 1.4e-16 J m)
+//! and no tolerance may be looser than [`MAX_REL`]: a tenfold change of any non-zero value is
+//! always drift (`every_value_times_ten_drifts` checks each key of the committed reference).
 
 use std::collections::BTreeMap;
 
@@ -38,6 +44,45 @@ pub struct Tolerances {
 pub struct Reference {
     pub tolerances: Tolerances,
     pub results: Value,
+}
+
+/// The loosest relative tolerance a reference may state (module doc).
+pub const MAX_REL: f64 = 1e-3;
+
+/// The tolerance a new reference gets: relative only.
+pub const DEFAULT_TOLERANCE: Tolerance = Tolerance {
+    rel: 1e-9,
+    abs: 0.0,
+};
+
+impl Tolerances {
+    /// Refuse tolerances that would let a real change pass (module doc).
+    pub fn check(&self) -> std::result::Result<(), String> {
+        if self.default.abs != 0.0 {
+            return Err(format!(
+                "tolerances.default.abs = {:e}: the default must be relative only (an absolute \
+                 allowance swamps small quantities); give a per-key abs where one is meant",
+                self.default.abs
+            ));
+        }
+        let all = std::iter::once(("default", &self.default))
+            .chain(self.keys.iter().map(|(k, t)| (k.as_str(), t)));
+        for (name, t) in all {
+            if !(t.rel.is_finite() && (0.0..=MAX_REL).contains(&t.rel)) {
+                return Err(format!(
+                    "tolerances {name}: rel = {:e} is outside 0..={MAX_REL:e}",
+                    t.rel
+                ));
+            }
+            if !(t.abs.is_finite() && t.abs >= 0.0) {
+                return Err(format!(
+                    "tolerances {name}: abs = {:e} is not a size",
+                    t.abs
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 fn matches(pattern: &str, key: &str) -> bool {
@@ -148,10 +193,7 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
                     .tolerances
             }
             Err(_) => Tolerances {
-                default: Tolerance {
-                    rel: 1e-9,
-                    abs: 1e-12,
-                },
+                default: DEFAULT_TOLERANCE,
                 keys: BTreeMap::new(),
             },
         };
@@ -169,6 +211,10 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
     let bytes = std::fs::read(&ref_path)
         .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
     let reference: Reference = serde_json::from_slice(&bytes)
+        .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
+    reference
+        .tolerances
+        .check()
         .map_err(|e| Error::input(format!("{}: {e}", ref_path.display())))?;
     let drifts = compare(&reference, &actual);
     if drifts.is_empty() {
@@ -217,7 +263,7 @@ mod tests {
                 keys: BTreeMap::from([(
                     "s.*.lc".to_string(),
                     Tolerance {
-                        rel: 0.01,
+                        rel: 1e-3,
                         abs: 0.0,
                     },
                 )]),
@@ -230,12 +276,101 @@ mod tests {
     fn equal_results_pass_and_perturbed_ones_drift() {
         let r = reference();
         assert!(compare(&r, &r.results).is_empty());
-        let within = json!({"g": {"gamma": 30.5722}, "s": {"a": {"lc": 100.5}}, "t": "mw"});
-        assert!(compare(&r, &within).is_empty(), "1 % tolerance on s.*.lc");
+        let within = json!({"g": {"gamma": 30.5722}, "s": {"a": {"lc": 100.05}}, "t": "mw"});
+        assert!(compare(&r, &within).is_empty(), "0.1 % tolerance on s.*.lc");
         let off = json!({"g": {"gamma": 30.5723}, "s": {"a": {"lc": 100.0}}, "t": "mw"});
         let d = compare(&r, &off);
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].key, "g.gamma");
+    }
+
+    /// Every number of `v` in turn multiplied by `factor`, with its dotted place.
+    fn each_scaled(v: &Value, factor: f64) -> Vec<(String, Value)> {
+        fn walk(
+            v: &Value,
+            path: String,
+            root: &Value,
+            factor: f64,
+            out: &mut Vec<(String, Value)>,
+        ) {
+            match v {
+                Value::Object(m) => {
+                    for (k, x) in m {
+                        let p = if path.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{path}.{k}")
+                        };
+                        walk(x, p, root, factor, out);
+                    }
+                }
+                Value::Array(a) => {
+                    for (i, x) in a.iter().enumerate() {
+                        walk(x, format!("{path}[{i}]"), root, factor, out);
+                    }
+                }
+                Value::Number(n) if n.as_f64().is_some_and(|x| x != 0.0) => {
+                    let mut changed = root.clone();
+                    let mut node = &mut changed;
+                    for part in path.split('.') {
+                        let (name, index) = match part.split_once('[') {
+                            Some((name, rest)) => {
+                                (name, rest.trim_end_matches(']').parse::<usize>().ok())
+                            }
+                            None => (part, None),
+                        };
+                        node = &mut node[name];
+                        if let Some(i) = index {
+                            node = &mut node[i];
+                        }
+                    }
+                    *node = json!(n.as_f64().unwrap_or(0.0) * factor);
+                    out.push((path, changed));
+                }
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        walk(v, String::new(), v, factor, &mut out);
+        out
+    }
+
+    /// Issue 20: with the committed reference's own tolerances, a tenfold change of any
+    /// non-zero value (a zero stays zero) is drift. Fails if a default abs or a loose rel
+    /// comes back.
+    #[test]
+    fn every_value_times_ten_drifts() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/reports/reference/results.json"
+        );
+        let bytes = std::fs::read(path).expect("committed reference");
+        let reference: Reference = serde_json::from_slice(&bytes).expect("reference json");
+        reference
+            .tolerances
+            .check()
+            .expect("committed tolerances are allowed");
+        assert!(compare(&reference, &reference.results).is_empty());
+        let cases = each_scaled(&reference.results, 10.0);
+        assert!(cases.len() > 50, "{} numbers", cases.len());
+        for (place, changed) in cases {
+            // compare() holds `actual` against the reference: scale the actual side
+            assert!(
+                !compare(&reference, &changed).is_empty(),
+                "{place} x10 passed verify"
+            );
+        }
+    }
+
+    #[test]
+    fn loose_or_absolute_default_tolerances_are_refused() {
+        let mut t = reference().tolerances;
+        assert!(t.check().is_ok());
+        t.default.abs = 1e-12;
+        assert!(t.check().unwrap_err().contains("relative only"));
+        t.default.abs = 0.0;
+        t.keys.insert("x".into(), Tolerance { rel: 0.5, abs: 0.0 });
+        assert!(t.check().unwrap_err().contains("outside"));
     }
 
     #[test]

@@ -48,10 +48,11 @@ fn verdict(
                     if z <= 2.0 { "consistent" } else { "differs" }
                 ));
             }
-            None if (r.value - p).abs() <= 1e-9 * p.abs().max(1.0) => {
-                parts.push("paper: equal".into())
+            // no uncertainty on either side: the paper's value is as exact as its digits
+            None if (r.value - p).abs() <= printed_half_unit(p) => {
+                parts.push("paper: equal to its printed digits".into())
             }
-            None => parts.push(format!("paper: differs by {:+.3}", r.value - p)),
+            None => parts.push(format!("paper: differs by {:+.3e}", r.value - p)),
         }
     }
     if let (Some(t), Some(u)) = (truth, se_r) {
@@ -62,6 +63,16 @@ fn verdict(
         ));
     }
     (!parts.is_empty()).then(|| parts.join("; "))
+}
+
+/// Half a unit in the last digit of `p` as printed (30.5722 → 5e-5, 6.87e-3 → 5e-6): how far
+/// a value may lie from a printed number and still round to it.
+fn printed_half_unit(p: f64) -> f64 {
+    let text = format!("{p:e}"); // shortest round-trip digits, as `d.ddde±x`
+    let (mantissa, exp) = text.split_once('e').unwrap_or((&text, "0"));
+    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    let exp: i32 = exp.parse().unwrap_or(0);
+    0.5 * 10f64.powi(exp - decimals)
 }
 
 /// A claim's check: the measured statistic within `[lo, hi]`.
@@ -624,4 +635,20 @@ pub fn rows(view: &RunView, truth: Option<&SyntheticTruth>) -> Result<Vec<Number
     table.bead_chain_rows(paper);
     table.design_rows(paper);
     Ok(table.rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_printed_number_covers_what_rounds_to_it() {
+        assert!((printed_half_unit(30.5722) - 5e-5).abs() < 1e-18);
+        assert!((printed_half_unit(6.87e-3) - 5e-6).abs() < 1e-18);
+        assert!((printed_half_unit(35.0) - 0.5).abs() < 1e-15);
+        let v = verdict(Some((30.5722, None)), Some(Value::exact(30.572185)), None);
+        assert_eq!(v.as_deref(), Some("paper: equal to its printed digits"));
+        let v = verdict(Some((30.5722, None)), Some(Value::exact(30.5725)), None);
+        assert!(v.is_some_and(|v| v.starts_with("paper: differs by")));
+    }
 }
