@@ -31,6 +31,13 @@ impl Graph {
     /// Fan out `spec` over `species` (the manifest's ids, in manifest order).
     pub fn build(spec: &Spec, species: &[String]) -> Result<Graph> {
         let mut by_step: BTreeMap<&str, Vec<(Option<String>, String)>> = BTreeMap::new();
+        // step id → whether it fans out (a map: looking steps up by scan made a 10⁵-step
+        // workflow quadratic)
+        let fans_out: BTreeMap<&str, bool> = spec
+            .steps
+            .iter()
+            .map(|s| (s.id.as_str(), s.per.is_some()))
+            .collect();
         for s in &spec.steps {
             let list = match s.per {
                 Some(Per::Species) => species
@@ -64,7 +71,7 @@ impl Graph {
                         }
                         needs.push(n.clone());
                     } else {
-                        let fanned = spec.step(target).and_then(|t| t.per).is_some();
+                        let fanned = fans_out.get(target).copied().unwrap_or(false);
                         match (fanned, sp) {
                             // per-species needs per-species: same species
                             (true, Some(sp)) => needs.push(format!("{target}/{sp}")),
