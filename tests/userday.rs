@@ -77,6 +77,40 @@ fn show_prints_a_cached_output_as_json_and_a_table_as_parquet() {
         .finish()
         .expect("polars reads it");
     assert!(df.height() > 0 && df.width() > 1, "{df:?}");
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["show", "kirchhoff_sweep", "--path"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = std::path::PathBuf::from(stdout(&o).trim());
+    assert!(dir.join("summary.json").is_file() && dir.join("MANIFEST.json").is_file());
+}
+
+#[test]
+fn usage_errors_exit_two() {
+    let p = project();
+    for args in [
+        &["run", "--jobs", "0"][..],
+        &["clean", "--force", "nonexistent"],
+        &["plan", "--no-such-flag"],
+    ] {
+        let o = run(&buckle_bin(), p.path(), args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+    assert!(
+        !p.path().join(".buckle/cache/entries").exists() || {
+            std::fs::read_dir(p.path().join(".buckle/cache/entries"))
+                .map(|d| d.count() == 0)
+                .unwrap_or(true)
+        }
+    );
+    let o = run(&buckle_bin(), p.path(), &["completions", "bash"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("_buckle()"),
+        "a bash completion function"
+    );
 }
 
 #[test]

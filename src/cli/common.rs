@@ -19,9 +19,9 @@ pub struct Common {
     /// Recompute a step (or instance) even if cached. Repeatable.
     #[arg(long = "force", value_name = "STEP", global = true)]
     pub forces: Vec<String>,
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true)]
-    pub jobs: Option<usize>,
+    /// Worker threads, at least 1 (default: all cores).
+    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
 }
 
 /// Write `text` to stdout. A reader that closed the pipe (`buckle plan | head -1`) wanted no

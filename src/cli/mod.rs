@@ -128,6 +128,9 @@ pub enum Command {
         /// With --table: write the table to this Parquet file instead of CSV on stdout.
         #[arg(long, requires = "table")]
         out: Option<PathBuf>,
+        /// Print the entry's folder in the cache instead (summary.json, record.json, Parquet).
+        #[arg(long, conflicts_with_all = ["table", "out"])]
+        path: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -139,6 +142,8 @@ pub enum Command {
         #[command(flatten)]
         common: Common,
     },
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
+    Completions { shell: clap_complete::Shell },
     /// Compare two recorded runs: overrides, code, steps whose keys differ, changed results.
     Diff {
         /// A run id (or unique prefix) from .buckle/runs/; default: the second newest run.
@@ -200,6 +205,7 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             format,
             table,
             out,
+            path,
             common,
         } => show::show(
             app,
@@ -208,8 +214,16 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             format,
             table.as_deref(),
             out.as_deref(),
+            path,
         ),
         Command::Gc { dry_run, common } => gc::gc(app, &common, dry_run),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "buckle", &mut out);
+            common::print_stdout(&String::from_utf8_lossy(&out))?;
+            Ok(0)
+        }
         Command::Diff { a, b, common } => diff::diff(&common, a.as_deref(), b.as_deref()),
         Command::Simulate { scene, out, json } => {
             simulate::simulate_cmd(&scene, out.as_deref(), json)

@@ -129,6 +129,7 @@ pub enum Bind {
 pub fn jobs(common: &Common) -> usize {
     common
         .jobs
+        .map(usize::from)
         .unwrap_or_else(|| {
             std::thread::available_parallelism()
                 .map(|n| n.get())

@@ -32,6 +32,7 @@ pub fn show(
     format: ShowFormat,
     table: Option<&str>,
     out: Option<&Path>,
+    path: bool,
 ) -> Result<i32> {
     let mut project = Project::locate(common)?;
     let engine = project.engine(common, app, Bind::Plan)?;
@@ -66,6 +67,12 @@ pub fn show(
             "show: {instance} has no fresh entry ({}); `buckle run {instance}` computes it",
             row.reason
         )));
+    }
+    if path {
+        let dir = engine.cache.entry_path(&row.key);
+        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+        print_stdout(&format!("{}\n", dir.display()))?;
+        return Ok(0);
     }
     let artifact = engine
         .cache

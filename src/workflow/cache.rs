@@ -125,6 +125,11 @@ impl Cache {
         self.root.join("entries").join(key)
     }
 
+    /// The folder of entry `key` (`buckle show --path`).
+    pub fn entry_path(&self, key: &str) -> PathBuf {
+        self.entry_dir(key)
+    }
+
     /// Whether a complete entry exists (its manifest is written last).
     pub fn contains(&self, key: &str) -> bool {
         self.entry_dir(key).join("MANIFEST.json").is_file()
