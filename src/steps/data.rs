@@ -89,12 +89,10 @@ pub fn read_json<T: serde::de::DeserializeOwned>(
     ctx: &StepContext,
     rel: &str,
 ) -> Result<Option<T>> {
-    let path = ctx.data_path(rel)?;
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(Error::input(format!("{}: {e}", path.display()))),
+    let Some(text) = file_text(ctx, rel)? else {
+        return Ok(None);
     };
+    let path = ctx.data_path(rel)?;
     serde_json::from_str(&text).map(Some).map_err(|e| {
         Error::input(format!(
             "{}:{}:{}: {e}",
@@ -111,13 +109,11 @@ pub fn frames_index(
     species: &str,
 ) -> Result<Option<Vec<crate::dataset::frames::FrameEntry>>> {
     use crate::dataset::frames::{FRAMES_INDEX, parse_index};
-    let path = ctx.data_path(&format!("{species}/frames/{FRAMES_INDEX}"))?;
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(Error::input(format!("{}: {e}", path.display()))),
+    let rel = format!("{species}/frames/{FRAMES_INDEX}");
+    let Some(text) = file_text(ctx, &rel)? else {
+        return Ok(None);
     };
-    parse_index(&path, &text)
+    parse_index(&ctx.data_path(&rel)?, &text)
         .map(Some)
         .map_err(|e| Error::input(e.to_string()))
 }

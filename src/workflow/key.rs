@@ -74,23 +74,13 @@ pub struct KeyParts {
     pub data: BTreeMap<String, String>,
 }
 
-/// Leaves of a JSON value as dotted paths (`{"a": {"b": 1}}` → `a.b = 1`).
-fn leaves(v: &Value, prefix: &str, out: &mut BTreeMap<String, String>) {
-    match v {
-        Value::Object(m) => {
-            for (k, x) in m {
-                let p = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                leaves(x, &p, out);
-            }
-        }
-        other => {
-            out.insert(prefix.to_string(), other.to_string());
-        }
-    }
+/// Leaves of a JSON value as dotted paths with their values as text (`{"a": {"b": 1}}` →
+/// `a.b = 1`), by the flattening results.json's keys use.
+fn leaves(v: &Value) -> BTreeMap<String, String> {
+    super::results::flatten(v)
+        .into_iter()
+        .map(|(k, v)| (k, v.to_string()))
+        .collect()
 }
 
 /// `what: a, b` for the keys whose values differ (added and removed count as changed).
@@ -130,9 +120,7 @@ impl KeyParts {
             why.push(format!("version: {} → {}", old.version, self.version));
         }
         if self.params != old.params {
-            let (mut now, mut was) = (BTreeMap::new(), BTreeMap::new());
-            leaves(&self.params, "", &mut now);
-            leaves(&old.params, "", &mut was);
+            let (now, was) = (leaves(&self.params), leaves(&old.params));
             let absent = "(unset)".to_string();
             let list: Vec<String> = changed(&now, &was)
                 .into_iter()
