@@ -246,3 +246,32 @@ steps:
   - id: figS6c
     kind: figs6_panel
     params: {panel: S6c}
+
+# --- every species' own panels ---
+  # Each species of the manifest (the paper's two and any a lab adds by data only) gets a
+  # report section `species-<id>` with panels of the kinds of 3b/3c, 3e/3f, 3d and 4c/4d;
+  # the label makes `buckle run species-<id>` draw them and compute only what they need.
+  - id: species_buckling_frequency
+    kind: species_panel
+    per: species
+    needs: [logistic]
+    panels: ["species-{species}"]
+    params: {panel: buckling_frequency}
+  - id: species_velocity_length
+    kind: species_panel
+    per: species
+    needs: [velocity_logistic]
+    panels: ["species-{species}"]
+    params: {panel: velocity_length}
+  - id: species_critical_length
+    kind: species_panel
+    per: species
+    needs: [logistic]
+    panels: ["species-{species}"]
+    params: {panel: critical_length}
+  - id: species_profile_fits
+    kind: species_panel
+    per: species
+    needs: [profile_fits, logistic, active_force, velocity_logistic]
+    panels: ["species-{species}"]
+    params: {panel: profile_fits}

@@ -12,6 +12,7 @@ pub mod project;
 pub mod run;
 mod show;
 mod simulate;
+mod species;
 mod verify;
 
 use std::ffi::OsString;
@@ -99,6 +100,11 @@ pub enum Command {
     Data {
         #[command(subcommand)]
         command: data::DataCommand,
+    },
+    /// Add a species to the dataset (`species add`), or check one species' data (`species check`).
+    Species {
+        #[command(subcommand)]
+        command: species::SpeciesCommand,
     },
     /// Run one simulation scene outside the workflow and print its cost.
     Simulate {
@@ -231,5 +237,6 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
         Command::Synthesize { spec, out } => data::synthesize_cmd(&spec, &out),
         Command::Fetch(args) => data::fetch_cmd(&args),
         Command::Data { command } => data::data_cmd(&command),
+        Command::Species { command } => species::species_cmd(&command),
     }
 }

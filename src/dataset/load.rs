@@ -89,6 +89,32 @@ pub fn load_dataset(data_dir: &Path) -> Result<Dataset, DatasetError> {
     }
 }
 
+/// Reads and validates one species of `data_dir` (`buckle species check`): the manifest, the
+/// checksums of that species' listed files, and its folder, as [`load_dataset`] would.
+pub fn load_one_species(data_dir: &Path, id: &str) -> Result<SpeciesData, DatasetError> {
+    let mut manifest = read_manifest(data_dir)?;
+    let manifest_path = data_dir.join(MANIFEST_FILE);
+    let Some(entry) = manifest.species.iter().find(|s| s.id == id).cloned() else {
+        let known: Vec<&str> = manifest.species.iter().map(|s| s.id.as_str()).collect();
+        return Err(DatasetError::Invalid(vec![DataIssue::file(
+            manifest_path,
+            format!(
+                "species {id:?} is not listed (listed: {}; `buckle species add {id}` adds it)",
+                known.join(", ")
+            ),
+        )]));
+    };
+    let manifest_text = std::fs::read_to_string(&manifest_path).unwrap_or_default();
+    let prefix = format!("{id}/");
+    manifest.checksums.retain(|rel, _| rel.starts_with(&prefix));
+    let mut issues = verify_checksums(data_dir, &manifest);
+    let data = load_species_entry(data_dir, &manifest_text, &entry, &mut issues);
+    match data {
+        Some(data) if issues.is_empty() => Ok(data),
+        _ => Err(DatasetError::Invalid(issues)),
+    }
+}
+
 /// One species of the manifest: its folder must exist.
 fn load_species_entry(
     data_dir: &Path,

@@ -1,5 +1,5 @@
-//! The dataset: its schema, loading and validation, the re-pinning of its checksums, and the
-//! download of the published data (`../shared/DESIGN.md`, "Data"). The synthetic stand-in
+//! The dataset: its schema, loading and validation, the re-pinning of its checksums, new
+//! species folders (`scaffold`), and the download of the published data (`../shared/DESIGN.md`, "Data"). The synthetic stand-in
 //! generator lives above it, in `crate::synth`.
 //!
 //! Everything an analysis step reads comes through [`load_dataset`], which refuses malformed
@@ -17,6 +17,7 @@ pub mod load;
 pub mod manifest;
 pub mod pin;
 pub mod rows;
+pub mod scaffold;
 pub mod schema;
 pub mod validate;
 pub mod weights;
@@ -25,6 +26,6 @@ pub use csv::MAX_ISSUES_PER_FILE;
 pub use error::{DataIssue, DatasetError};
 pub use fetch::{FetchOptions, FetchProgress, FetchedFile, fetch, fetch_with, fetch_with_progress};
 pub use hash::data_file_hashes;
-pub use load::{Dataset, load_dataset};
+pub use load::{Dataset, load_dataset, load_one_species};
 pub use manifest::{Manifest, Source, SourceKind};
 pub use pin::{PinReport, pin_checksums};

@@ -202,7 +202,7 @@ fn render_block(comment: &str, indent: &str, pinned: &BTreeMap<String, String>) 
     block
 }
 
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), DatasetError> {
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), DatasetError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let io = |e: std::io::Error| DatasetError::io(path, e);
     let mut file = tempfile::Builder::new()

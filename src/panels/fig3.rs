@@ -2,7 +2,7 @@
 //! buckling frequency with the logistic regression, 3d the quantiles of the critical length
 //! distribution, 3e/3f v₀ vs L with Lc(v₀), 3g Lc(v₀) bands with the one-regressor result.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, species, unknown};
+use super::panel::{PanelOutput, PanelParams, Sp, fig, output, panel_reads, species, unknown};
 use super::sim;
 use crate::dataset::load::BUCKLING_FILE;
 use crate::error::Result;
@@ -12,7 +12,7 @@ use crate::figures::charts::{
 };
 use crate::figures::micrograph::micrograph_grid;
 use crate::figures::style::Size;
-use crate::steps::buckling::{BucklingLogistic, VelocityLogistic};
+use crate::steps::buckling::{BucklingLogistic, BucklingOutput, VelocityLogistic};
 use crate::steps::data;
 use crate::steps::kirchhoff;
 use crate::steps::theory::CriticalActivity;
@@ -101,6 +101,13 @@ fn break_at(lc: f64, max_l: f64) -> Option<BrokenAxis> {
 
 fn bars(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
+    let (caption, svg) = buckling_frequency(ctx, &sp)?;
+    output(p, "fig3", caption, svg)
+}
+
+/// Buckling frequency per length bin with the logistic curve of one species (figure 3b/3c
+/// and every species' own section): its caption and SVG. Needs `logistic/<species>`.
+pub fn buckling_frequency(ctx: &StepContext, sp: &Sp) -> Result<(String, String)> {
     let a = ctx
         .input::<BucklingLogistic>(&format!("logistic/{}", sp.id))?
         .analysis;
@@ -131,9 +138,7 @@ fn bars(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
             s.n_events, s.median, s.width
         )),
     };
-    output(
-        p,
-        "fig3",
+    Ok((
         format!(
             "Buckling frequency vs filament length for {} (in total N = {} events), with the \
              logistic regression p(L) (dashed), weights 1/N per filament. The axis is broken at \
@@ -141,26 +146,13 @@ fn bars(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
             sp.short, s.n_events
         ),
         frequency_bars(&spec).map_err(fig)?,
-    )
+    ))
 }
 
 fn fig3d(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let mut groups = Vec::new();
     for (id, o) in ctx.inputs::<BucklingLogistic>("logistic")? {
-        let sp = species(ctx, &id)?;
-        let s = o.analysis.fit.critical_length_um;
-        groups.push(BoxGroup {
-            label: sp.short,
-            colour: sp.colour,
-            stats: BoxStats {
-                whisker_low: s.q05,
-                q1: s.q25,
-                median: s.median,
-                q3: s.q75,
-                whisker_high: s.q95,
-            },
-            points: vec![],
-        });
+        groups.push(critical_length_box(species(ctx, &id)?, &o));
     }
     let spec = BoxPlot {
         size: Size::PANEL,
@@ -177,8 +169,34 @@ fn fig3d(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
     )
 }
 
+/// One species' box of the critical length distribution: quartiles, whiskers at the 5th and
+/// 95th percentile of p(L).
+pub fn critical_length_box(sp: Sp, o: &BucklingOutput) -> BoxGroup {
+    let s = o.analysis.fit.critical_length_um;
+    BoxGroup {
+        label: sp.short,
+        colour: sp.colour,
+        stats: BoxStats {
+            whisker_low: s.q05,
+            q1: s.q25,
+            median: s.median,
+            q3: s.q75,
+            whisker_high: s.q95,
+        },
+        points: vec![],
+    }
+}
+
 fn scatter(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
+    let (caption, svg) = velocity_length(ctx, &sp)?;
+    output(p, "fig3", caption, svg)
+}
+
+/// v₀ against L, buckled or not, with the median Lc(v₀) of one species (figure 3e/3f and every
+/// species' own section): caption and SVG. Needs `velocity_logistic/<species>` and reads
+/// the species' buckling.csv.
+pub fn velocity_length(ctx: &StepContext, sp: &Sp) -> Result<(String, String)> {
     let rows = data::buckling(ctx, &sp.id)?;
     let v = ctx.input::<VelocityLogistic>(&format!("velocity_logistic/{}", sp.id))?;
     let (mut dark, mut light) = (Vec::new(), Vec::new());
@@ -208,9 +226,7 @@ fn scatter(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>
             .collect(),
         broken: break_at(lc, max_l),
     };
-    output(
-        p,
-        "fig3",
+    Ok((
         format!(
             "Velocity v₀ immediately before hitting the obstacle vs filament length L for {}, \
              buckling (dark) and non-buckling (light). Black line: the velocity-dependent median \
@@ -219,7 +235,7 @@ fn scatter(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>
             sp.short, v.fit.friction_nNs_per_um2.median
         ),
         two_class_scatter(&spec).map_err(fig)?,
-    )
+    ))
 }
 
 fn fig3g(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {

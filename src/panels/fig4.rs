@@ -2,7 +2,9 @@
 //! event with the best fit, 4b f/v against η (log–log), 4c/4d f and η vs L with the zones of
 //! the critical length distribution.
 
-use super::panel::{PanelOutput, PanelParams, fig, output, panel_reads, skipped, species, unknown};
+use super::panel::{
+    PanelOutput, PanelParams, Sp, fig, output, panel_reads, skipped, species, unknown,
+};
 use crate::error::Result;
 use crate::figures::charts::{
     Axis, ContourFrame, ContourOverlay, LogLogScatter, Series, Zone, ZoneShade, ZonesScatter,
@@ -178,9 +180,30 @@ fn fig4b(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
 
 fn zones(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> {
     let sp = species(ctx, p.one_species()?)?;
+    let highlight = if p.panel == "4c" {
+        " The event of 4a in red."
+    } else {
+        " Red: this species' characteristic event (closest to its median f)."
+    };
+    match forces_vs_length(ctx, &sp, highlight)? {
+        Some((caption, svg)) => output(p, "fig4", caption, svg),
+        None => skipped(p, "fig4", format!("{} has no profile fits", sp.short)),
+    }
+}
+
+/// f (top) and η (bottom) against L from one species' profile fits, with the zones of its
+/// critical-length distribution (figure 4c/4d and every species' own section): caption and
+/// SVG, or `None` when the species has no fits. `highlight` ends the caption when the
+/// characteristic event is marked. Needs `profile_fits`, `logistic`, `active_force` and
+/// `velocity_logistic` of the species.
+pub fn forces_vs_length(
+    ctx: &StepContext,
+    sp: &Sp,
+    highlight: &str,
+) -> Result<Option<(String, String)>> {
     let fits = fits_of(ctx, &sp.id)?;
     if fits.is_empty() {
-        return skipped(p, "fig4", format!("{} has no profile fits", sp.short));
+        return Ok(None);
     }
     let lc = ctx
         .input::<BucklingLogistic>(&format!("logistic/{}", sp.id))?
@@ -238,9 +261,7 @@ fn zones(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
         |f| f.fit.friction_nNs_per_um2,
         eta_ref,
     )?;
-    output(
-        p,
-        "fig4",
+    Ok(Some((
         format!(
             "f (top) and η (bottom) vs filament length L from the profile fits of {} ({} \
              events). Light grey: L ∈ Lc ± ΔLc = {:.0} ± {:.0} µm; dark grey: L < Lc − ΔLc, \
@@ -252,14 +273,8 @@ fn zones(p: &PanelParams, ctx: &StepContext) -> Result<StepOutput<PanelOutput>> 
             lc.width,
             f_ref,
             eta_ref,
-            if hl.is_some() && p.panel == "4c" {
-                " The event of 4a in red."
-            } else if hl.is_some() {
-                " Red: this species' characteristic event (closest to its median f)."
-            } else {
-                ""
-            }
+            if hl.is_some() { highlight } else { "" }
         ),
         stack_vertical(&[top, bottom]).map_err(fig)?,
-    )
+    )))
 }

@@ -16,6 +16,7 @@ pub mod figs5;
 pub mod figs6;
 pub mod panel;
 pub mod sim;
+pub mod species;
 
 pub use panel::{PanelOutput, PanelParams};
 
@@ -32,11 +33,12 @@ pub fn register(r: &mut Registry) {
         .register::<figs3::FigS3Panel>()
         .register::<figs4::FigS4Panel>()
         .register::<figs5::FigS5Panel>()
-        .register::<figs6::FigS6Panel>();
+        .register::<figs6::FigS6Panel>()
+        .register::<species::SpeciesPanel>();
 }
 
 /// Kind names of the panel kinds (the report collects the artifacts of these).
-pub const KINDS: [&str; 10] = [
+pub const KINDS: [&str; 11] = [
     "fig1_panel",
     "fig2_panel",
     "fig3_panel",
@@ -47,4 +49,5 @@ pub const KINDS: [&str; 10] = [
     "figs4_panel",
     "figs5_panel",
     "figs6_panel",
+    "species_panel",
 ];

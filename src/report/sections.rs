@@ -1,4 +1,5 @@
-//! The report's figure sections, from the panel steps' artifacts of the run.
+//! The report's figure sections, from the panel steps' artifacts of the run: the paper's
+//! figures in the paper's order, then one section per species with its own panels.
 
 use crate::panels::{KINDS, PanelOutput};
 use crate::report::html::{Panel, Section};
@@ -74,13 +75,7 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         let list: Vec<Panel> = panels
             .iter()
             .filter(|(_, p, _)| p.figure == fid)
-            .map(|(_, p, id)| Panel {
-                id: p.id.clone(),
-                title: p.title.clone(),
-                caption: p.caption.clone(),
-                svg: p.svg.clone(),
-                provenance: super::provenance::of(view.engine, view.outcome, id),
-            })
+            .map(|(_, p, id)| panel(view, p, id))
             .collect();
         if !list.is_empty() {
             out.push(Section {
@@ -90,8 +85,35 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
             });
         }
     }
+    // every species' own panels, in manifest order, after the paper's figures
+    let manifest_species = crate::steps::data::dataset_of(view.engine)
+        .map(|d| d.manifest.species.clone())
+        .unwrap_or_default();
+    for sp in &manifest_species {
+        let fid = crate::panels::species::figure_of(&sp.id);
+        let list: Vec<Panel> = panels
+            .iter()
+            .filter(|(_, p, _)| p.figure == fid)
+            .map(|(_, p, id)| panel(view, p, id))
+            .collect();
+        if !list.is_empty() {
+            let strain = sp
+                .strain
+                .as_deref()
+                .map(|s| format!(" ({s})"))
+                .unwrap_or_default();
+            out.push(Section {
+                id: fid,
+                title: format!("{}{strain} — this species' own panels", sp.name),
+                panels: list,
+            });
+        }
+    }
     for (_, p, id) in &panels {
-        if !FIGURES.iter().any(|(f, _)| *f == p.figure) {
+        let species_figure = manifest_species
+            .iter()
+            .any(|sp| crate::panels::species::figure_of(&sp.id) == p.figure);
+        if !species_figure && !FIGURES.iter().any(|(f, _)| *f == p.figure) {
             notes.push(format!(
                 "panel {id}: unknown figure '{}'; not shown",
                 p.figure
@@ -99,4 +121,15 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         }
     }
     out
+}
+
+/// A panel artifact as the report shows it, with the provenance of instance `id`.
+fn panel(view: &RunView, p: &PanelOutput, id: &str) -> Panel {
+    Panel {
+        id: p.id.clone(),
+        title: p.title.clone(),
+        caption: p.caption.clone(),
+        svg: p.svg.clone(),
+        provenance: super::provenance::of(view.engine, view.outcome, id),
+    }
 }

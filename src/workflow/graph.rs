@@ -27,6 +27,16 @@ pub struct Graph {
     pub panels: BTreeMap<String, Vec<usize>>,
 }
 
+/// A step's `panels:` label for one of its instances: `{species}` becomes the instance's
+/// species, so `panels: [species-{species}]` on `per: species` steps makes `species-<id>` a
+/// target that denotes exactly that species' instances.
+fn panel_label(label: &str, inst: &Instance) -> String {
+    match &inst.species {
+        Some(sp) => label.replace("{species}", sp),
+        None => label.to_string(),
+    }
+}
+
 impl Graph {
     /// Fan out `spec` over `species` (the manifest's ids, in manifest order).
     pub fn build(spec: &Spec, species: &[String]) -> Result<Graph> {
@@ -119,7 +129,7 @@ impl Graph {
         let mut panels: BTreeMap<String, Vec<usize>> = BTreeMap::new();
         for (i, inst) in instances.iter().enumerate() {
             for p in &spec.steps[inst.step].panels {
-                panels.entry(p.clone()).or_default().push(i);
+                panels.entry(panel_label(p, inst)).or_default().push(i);
             }
         }
         Ok(Graph {

@@ -199,6 +199,14 @@ impl Spec {
             steps,
         };
         spec.check_cycles()?;
+        for s in &spec.steps {
+            if s.per.is_none() && s.panels.iter().any(|p| p.contains("{species}")) {
+                return Err(Error::input(format!(
+                    "{}: panel label with {{species}} on a step that is not `per: species`",
+                    spec.locate(&s.id)
+                )));
+            }
+        }
         Ok(spec)
     }
 

@@ -67,7 +67,7 @@ struct PanelView<'a> {
 
 #[derive(Serialize)]
 struct SectionView<'a> {
-    id: &'a str,
+    anchor: String,
     title: &'a str,
     panels: Vec<PanelView<'a>>,
 }
@@ -131,7 +131,7 @@ fn check_ids_and_svgs(input: &ReportInput) -> Result<(), ReportError> {
         if !valid_id(&s.id) {
             return Err(ReportError::BadId(s.id.clone()));
         }
-        claim(&format!("sec-{}", s.id))?;
+        claim(&anchor(&s.id))?;
     }
     let panels = input
         .sections
@@ -187,6 +187,17 @@ fn run_view(row: &RunRow) -> Result<RunView<'_>, ReportError> {
     })
 }
 
+/// The HTML id of section `id`: paper figures live in their own namespace (`sec-figS2`, since a
+/// one-panel figure's panel is `figS2`); a species section is `species-<id>` itself, the link
+/// a lab shares for its species (its panels are `species-<id>-<panel>`, never equal to it).
+fn anchor(id: &str) -> String {
+    if id.starts_with("species-") {
+        id.to_string()
+    } else {
+        format!("sec-{id}")
+    }
+}
+
 /// Renders the report. The output depends only on `input` (the run date is part of it), so
 /// equal inputs give byte-identical HTML.
 pub fn render_report(input: &ReportInput) -> Result<String, ReportError> {
@@ -222,7 +233,7 @@ pub fn render_report(input: &ReportInput) -> Result<String, ReportError> {
             .sections
             .iter()
             .map(|s| SectionView {
-                id: &s.id,
+                anchor: anchor(&s.id),
                 title: &s.title,
                 panels: s.panels.iter().map(panel_view).collect(),
             })
