@@ -14,6 +14,11 @@ use std::sync::Arc;
 use buckle::workflow::{Engine, Registry, Spec, State, StepContext, StepKind, StepOutput};
 use serde::{Deserialize, Serialize};
 
+/// The binary's allocator (src/main.rs), so the bench pays what `buckle plan` pays.
+#[global_allocator]
+static ALLOCATOR: buckle::workflow::memory::TrackingAllocator =
+    buckle::workflow::memory::TrackingAllocator;
+
 /// A number; per species, it declares (and so hashes) that species' data file.
 struct Unit;
 #[derive(Serialize, Deserialize)]

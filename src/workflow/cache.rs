@@ -78,7 +78,52 @@ fn escape_instance(instance: &str) -> String {
     instance.replace('/', "__")
 }
 
+/// The names in a cache's `entries/` and `state/`, read once (see [`Cache::listing`]).
+#[derive(Debug, Default)]
+pub struct Listing {
+    entries: std::collections::HashSet<String>,
+    state: std::collections::HashSet<String>,
+}
+
+fn names(dir: &Path) -> std::collections::HashSet<String> {
+    fs::read_dir(dir)
+        .map(|rd| {
+            rd.flatten()
+                .filter_map(|e| e.file_name().into_string().ok())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 impl Cache {
+    /// What `entries/` and `state/` hold now. `plan` asks about every instance; on a cold
+    /// cache each question was a failed `stat` (a 100,000-step chain: two syscalls per step,
+    /// most of planning's time), now a set lookup, with the file checks only where there is
+    /// something to find.
+    pub fn listing(&self) -> Listing {
+        Listing {
+            entries: names(&self.root.join("entries")),
+            state: names(&self.root.join("state")),
+        }
+    }
+
+    /// [`Cache::contains`], asked of `listing` first.
+    pub fn contains_listed(&self, listing: &Listing, key: &str) -> bool {
+        listing.entries.contains(key) && self.contains(key)
+    }
+
+    /// [`Cache::pointer`], asked of `listing` first.
+    pub fn pointer_listed(&self, listing: &Listing, instance: &str) -> Option<KeyParts> {
+        if listing
+            .state
+            .contains(&format!("{}.json", escape_instance(instance)))
+        {
+            self.pointer(instance)
+        } else {
+            None
+        }
+    }
+
     pub fn open(root: impl Into<PathBuf>) -> Result<Cache> {
         let root = root.into();
         for sub in ["entries", "state", "tmp", "measurements"] {

@@ -1,6 +1,6 @@
 //! The instance graph: steps fanned out over species, edges resolved, targets closed upward.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
 
 use super::spec::{Per, Spec, need_step};
 use super::suggest;
@@ -25,6 +25,49 @@ pub struct Graph {
     pub index: BTreeMap<String, usize>,
     /// Panel id → instances that draw it.
     pub panels: BTreeMap<String, Vec<usize>>,
+}
+
+/// The order in which repeated passes over `needs` (in index order, placing every instance whose
+/// needs are placed) would place the instances — the order the engine has always used, so plans,
+/// schedules and the report keep theirs — computed in linear time instead of one pass per
+/// dependency level. In pass r an instance p is placed once every need q<p was placed by pass r
+/// and every need q>p by pass r−1, so its pass is max(round(q) for q<p, round(q)+1 for q>p, 0);
+/// the rounds are filled in a topological order (Kahn's algorithm) and the instances sorted by
+/// (round, index). Err(p): p is the first instance on or behind a cycle.
+fn stable_topological_order(needs: &[Vec<usize>]) -> std::result::Result<Vec<usize>, usize> {
+    let n = needs.len();
+    let mut waiting: Vec<usize> = needs.iter().map(Vec::len).collect();
+    let mut needed_by: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (p, list) in needs.iter().enumerate() {
+        for &q in list {
+            needed_by[q].push(p);
+        }
+    }
+    let mut queue: VecDeque<usize> = (0..n).filter(|&p| waiting[p] == 0).collect();
+    let mut round = vec![0usize; n];
+    let mut done = vec![false; n];
+    let mut placed = 0;
+    while let Some(p) = queue.pop_front() {
+        round[p] = needs[p]
+            .iter()
+            .map(|&q| round[q] + usize::from(q > p))
+            .max()
+            .unwrap_or(0);
+        done[p] = true;
+        placed += 1;
+        for &d in &needed_by[p] {
+            waiting[d] -= 1;
+            if waiting[d] == 0 {
+                queue.push_back(d);
+            }
+        }
+    }
+    if placed < n {
+        return Err(done.iter().position(|d| !d).unwrap_or(0));
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&p| (round[p], p));
+    Ok(order)
 }
 
 /// A step's `panels:` label for one of its instances: `{species}` becomes the instance's
@@ -58,74 +101,84 @@ impl Graph {
             };
             by_step.insert(s.id.as_str(), list);
         }
-        // Resolve needs at instance level, then order by Kahn's algorithm (stable in spec order).
-        let mut pending: Vec<(String, usize, Option<String>, Vec<String>)> = Vec::new();
+        // Instances in spec order ("pending"), their needs resolved to pending indices.
+        let mut ids: Vec<(String, usize, Option<String>)> = Vec::new();
         for (si, s) in spec.steps.iter().enumerate() {
             for (sp, id) in &by_step[s.id.as_str()] {
-                let mut needs = Vec::new();
-                for n in &s.needs {
-                    let target = need_step(n);
-                    let Some(cands) = by_step.get(target) else {
+                ids.push((id.clone(), si, sp.clone()));
+            }
+        }
+        let pending_of: HashMap<&str, usize> = ids
+            .iter()
+            .enumerate()
+            .map(|(i, (id, _, _))| (id.as_str(), i))
+            .collect();
+        let mut needs_of: Vec<Vec<usize>> = Vec::with_capacity(ids.len());
+        for (_, si, sp) in &ids {
+            let s = &spec.steps[*si];
+            let mut needs = Vec::with_capacity(s.needs.len());
+            for n in &s.needs {
+                let target = need_step(n);
+                let Some(cands) = by_step.get(target) else {
+                    return Err(Error::input(format!(
+                        "{}: needs unknown step '{n}'",
+                        spec.locate(&s.id)
+                    )));
+                };
+                let mut need = |id: &str| needs.push(pending_of[id]);
+                if n.contains('/') {
+                    if !cands.iter().any(|(_, cid)| cid == n) {
                         return Err(Error::input(format!(
-                            "{}: needs unknown step '{n}'",
-                            spec.locate(&s.id)
+                            "{}: needs '{n}', but '{target}' has no such instance (species: {})",
+                            spec.locate(&s.id),
+                            species.join(", ")
                         )));
-                    };
-                    if n.contains('/') {
-                        if !cands.iter().any(|(_, cid)| cid == n) {
-                            return Err(Error::input(format!(
-                                "{}: needs '{n}', but '{target}' has no such instance (species: {})",
-                                spec.locate(&s.id),
-                                species.join(", ")
-                            )));
-                        }
-                        needs.push(n.clone());
-                    } else {
-                        let fanned = fans_out.get(target).copied().unwrap_or(false);
-                        match (fanned, sp) {
-                            // per-species needs per-species: same species
-                            (true, Some(sp)) => needs.push(format!("{target}/{sp}")),
-                            // a gathering step needs every species' instance
-                            (true, None) => needs.extend(cands.iter().map(|(_, c)| c.clone())),
-                            (false, _) => needs.push(target.to_string()),
-                        }
+                    }
+                    need(n);
+                } else {
+                    let fanned = fans_out.get(target).copied().unwrap_or(false);
+                    match (fanned, sp) {
+                        // per-species needs per-species: same species
+                        (true, Some(sp)) => need(&format!("{target}/{sp}")),
+                        // a gathering step needs every species' instance
+                        (true, None) => cands.iter().for_each(|(_, c)| need(c)),
+                        (false, _) => need(target),
                     }
                 }
-                pending.push((id.clone(), si, sp.clone(), needs));
             }
+            needs_of.push(needs);
         }
-        let mut placed: BTreeMap<String, usize> = BTreeMap::new();
-        let mut instances: Vec<Instance> = Vec::with_capacity(pending.len());
-        let mut done = vec![false; pending.len()];
-        loop {
-            let mut progressed = false;
-            for (pi, (id, si, sp, needs)) in pending.iter().enumerate() {
-                if done[pi] || !needs.iter().all(|n| placed.contains_key(n)) {
-                    continue;
-                }
-                let idx = instances.len();
-                instances.push(Instance {
-                    id: id.clone(),
-                    step: *si,
-                    species: sp.clone(),
-                    needs: needs.iter().map(|n| placed[n]).collect(),
-                });
-                placed.insert(id.clone(), idx);
-                done[pi] = true;
-                progressed = true;
-            }
-            if !progressed {
-                break;
-            }
-        }
-        if let Some(pi) = done.iter().position(|d| !d) {
+        let order = stable_topological_order(&needs_of).map_err(|pi| {
             // Only reachable through instance-level self-reference (`a` needs `a/x`).
-            return Err(Error::input(format!(
+            Error::input(format!(
                 "{}: dependency cycle through instance '{}'",
-                spec.locate(&spec.steps[pending[pi].1].id),
-                pending[pi].0
-            )));
+                spec.locate(&spec.steps[ids[pi].1].id),
+                ids[pi].0
+            ))
+        })?;
+        let mut new_index = vec![0usize; ids.len()];
+        for (new, &old) in order.iter().enumerate() {
+            new_index[old] = new;
         }
+        let mut slots: Vec<Option<(String, usize, Option<String>)>> =
+            ids.into_iter().map(Some).collect();
+        let mut instances: Vec<Instance> = Vec::with_capacity(order.len());
+        for &old in &order {
+            let Some((id, step, species)) = slots[old].take() else {
+                continue;
+            };
+            instances.push(Instance {
+                id,
+                step,
+                species,
+                needs: needs_of[old].iter().map(|&q| new_index[q]).collect(),
+            });
+        }
+        let placed: BTreeMap<String, usize> = instances
+            .iter()
+            .enumerate()
+            .map(|(i, inst)| (inst.id.clone(), i))
+            .collect();
         let mut panels: BTreeMap<String, Vec<usize>> = BTreeMap::new();
         for (i, inst) in instances.iter().enumerate() {
             for p in &spec.steps[inst.step].panels {
@@ -198,5 +251,73 @@ impl Graph {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stable_topological_order;
+
+    /// The definition the linear version replaces: passes in index order, each placing every
+    /// instance whose needs are placed, until a pass places nothing.
+    fn passes(needs: &[Vec<usize>]) -> Result<Vec<usize>, usize> {
+        let mut done = vec![false; needs.len()];
+        let mut order = Vec::new();
+        loop {
+            let mut progressed = false;
+            for p in 0..needs.len() {
+                if !done[p] && needs[p].iter().all(|&q| done[q]) {
+                    done[p] = true;
+                    order.push(p);
+                    progressed = true;
+                }
+            }
+            if !progressed {
+                break;
+            }
+        }
+        match done.iter().position(|d| !d) {
+            Some(p) => Err(p),
+            None => Ok(order),
+        }
+    }
+
+    #[test]
+    fn linear_order_equals_the_repeated_passes() {
+        // a small deterministic generator (xorshift), so the test needs no crate
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move |m: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m as u64) as usize
+        };
+        for case in 0..400 {
+            let n = 1 + next(30);
+            // a random DAG over a random permutation, so needs point both ways in index order
+            let mut rank: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                rank.swap(i, next(i + 1));
+            }
+            let mut needs = vec![Vec::new(); n];
+            for p in 0..n {
+                for q in 0..n {
+                    if rank[q] < rank[p] && next(4) == 0 {
+                        needs[p].push(q);
+                    }
+                }
+            }
+            if case % 5 == 0 && n > 2 {
+                // and some with a cycle
+                let (a, b) = (next(n), next(n));
+                needs[a].push(b);
+                needs[b].push(a);
+            }
+            assert_eq!(
+                stable_topological_order(&needs),
+                passes(&needs),
+                "{needs:?}"
+            );
+        }
     }
 }

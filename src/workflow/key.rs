@@ -13,39 +13,62 @@ use serde_json::Value;
 /// JSON with object keys sorted at every level: one text per value, whatever map order a
 /// dependency's serde_json features impose.
 pub fn canonical_json(v: &Value) -> String {
-    let mut out = String::new();
+    let mut out = Vec::new();
     write_canonical(v, &mut out);
-    out
+    // only JSON text is ever written, which is UTF-8
+    String::from_utf8(out).unwrap_or_default()
 }
 
-fn write_canonical(v: &Value, out: &mut String) {
+/// A string as a JSON string literal (serde_json's escaping).
+fn push_str_literal(s: &str, out: &mut Vec<u8>) {
+    // writing into a Vec cannot fail
+    let _ = serde_json::to_writer(&mut *out, s);
+}
+
+fn write_canonical(v: &Value, out: &mut Vec<u8>) {
     match v {
         Value::Object(m) => {
             let mut keys: Vec<&String> = m.keys().collect();
             keys.sort();
-            out.push('{');
+            out.push(b'{');
             for (i, k) in keys.iter().enumerate() {
                 if i > 0 {
-                    out.push(',');
+                    out.push(b',');
                 }
-                out.push_str(&Value::String((*k).clone()).to_string());
-                out.push(':');
+                push_str_literal(k, out);
+                out.push(b':');
                 write_canonical(&m[*k], out);
             }
-            out.push('}');
+            out.push(b'}');
         }
         Value::Array(a) => {
-            out.push('[');
+            out.push(b'[');
             for (i, x) in a.iter().enumerate() {
                 if i > 0 {
-                    out.push(',');
+                    out.push(b',');
                 }
                 write_canonical(x, out);
             }
-            out.push(']');
+            out.push(b']');
         }
-        other => out.push_str(&other.to_string()),
+        other => {
+            let _ = serde_json::to_writer(&mut *out, other);
+        }
     }
+}
+
+/// A map of strings as canonical JSON (a `BTreeMap` iterates in sorted key order already).
+fn write_string_map(m: &BTreeMap<String, String>, out: &mut Vec<u8>) {
+    out.push(b'{');
+    for (i, (k, v)) in m.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        push_str_literal(k, out);
+        out.push(b':');
+        push_str_literal(v, out);
+    }
+    out.push(b'}');
 }
 
 pub fn hash_hex(bytes: &[u8]) -> String {
@@ -105,8 +128,35 @@ fn changed<'a>(
 
 impl KeyParts {
     pub fn key(&self) -> String {
-        let v = serde_json::to_value(self).unwrap_or(Value::Null);
-        hash_hex(canonical_json(&v).as_bytes())
+        hash_hex(&self.canonical())
+    }
+
+    /// `canonical_json(serde_json::to_value(self))`, written field by field in sorted order
+    /// without the intermediate `Value`: planning a 100,000-step workflow spent a fifth of its
+    /// time building and dropping those values. The bytes are the same (tested), so keys are.
+    fn canonical(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(512);
+        out.extend_from_slice(b"{\"code\":");
+        write_string_map(&self.code, &mut out);
+        out.extend_from_slice(b",\"data\":");
+        write_string_map(&self.data, &mut out);
+        out.extend_from_slice(b",\"inputs\":");
+        write_string_map(&self.inputs, &mut out);
+        out.extend_from_slice(b",\"kind\":");
+        push_str_literal(&self.kind, &mut out);
+        out.extend_from_slice(b",\"params\":");
+        write_canonical(&self.params, &mut out);
+        out.extend_from_slice(b",\"seed\":");
+        push_str_literal(&self.seed, &mut out);
+        out.extend_from_slice(b",\"species\":");
+        match &self.species {
+            Some(s) => push_str_literal(s, &mut out),
+            None => out.extend_from_slice(b"null"),
+        }
+        out.extend_from_slice(b",\"toolchain\":");
+        push_str_literal(&self.toolchain, &mut out);
+        out.extend_from_slice(format!(",\"version\":{}}}", self.version).as_bytes());
+        out
     }
 
     /// Why `self` (now) differs from `old` (last run), naming what changed:
@@ -171,6 +221,30 @@ mod tests {
             canonical_json(&a),
             r#"{"a":{"x":null,"y":[1,{"c":3,"d":2}]},"b":1}"#
         );
+    }
+
+    /// The field-by-field writer against the definition it replaces: serialize to a `Value`,
+    /// then canonical JSON (escapes, unicode, nesting, both species cases).
+    #[test]
+    fn direct_canonical_bytes_equal_the_value_route() {
+        for species in [None, Some("k_animale-2".to_string())] {
+            let parts = KeyParts {
+                kind: "fig\"3\\b".into(),
+                version: 7,
+                params: json!({"z": [1.5, {"b": null, "a": "µm\n"}], "a": true, "n": -3}),
+                seed: "00ff".into(),
+                species,
+                code: BTreeMap::from([
+                    ("src/b.rs".into(), "2".into()),
+                    ("src/a\tx.rs".into(), "1".into()),
+                ]),
+                toolchain: "rustc 1.89 (ü)".into(),
+                inputs: BTreeMap::from([("logistic/x".into(), "abc".into())]),
+                data: BTreeMap::new(),
+            };
+            let via_value = canonical_json(&serde_json::to_value(&parts).unwrap());
+            assert_eq!(String::from_utf8(parts.canonical()).unwrap(), via_value);
+        }
     }
 
     #[test]

@@ -5,11 +5,17 @@
 //! (its own inner `par_iter`) are not attributed to it: the figure is a lower bound, which the
 //! report says. A global allocator is the only way to see every allocation without a profiler.
 
-use std::alloc::{GlobalAlloc, Layout, System};
+use std::alloc::{GlobalAlloc, Layout};
+
+use mimalloc::MiMalloc;
 use std::cell::Cell;
 
-/// The system allocator plus per-thread byte counters.
+/// mimalloc plus per-thread byte counters. mimalloc rather than the system allocator: the
+/// engine allocates many small strings and maps (a 100,000-step plan: glibc's malloc and free
+/// were a third of the time, and dropping the plan 0.15 s of it; with mimalloc 0.03 s).
 pub struct TrackingAllocator;
+
+const INNER: MiMalloc = MiMalloc;
 
 thread_local! {
     static CURRENT: Cell<isize> = const { Cell::new(0) };
@@ -29,21 +35,28 @@ fn account(delta: isize) {
     });
 }
 
-// SAFETY: defers every allocation to `System` unchanged; only counts sizes.
+// SAFETY: defers every allocation to mimalloc unchanged; only counts sizes.
 unsafe impl GlobalAlloc for TrackingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc(layout) };
+        let p = unsafe { INNER.alloc(layout) };
+        if !p.is_null() {
+            account(layout.size() as isize);
+        }
+        p
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { INNER.alloc_zeroed(layout) };
         if !p.is_null() {
             account(layout.size() as isize);
         }
         p
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) };
+        unsafe { INNER.dealloc(ptr, layout) };
         account(-(layout.size() as isize));
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let p = unsafe { System.realloc(ptr, layout, new_size) };
+        let p = unsafe { INNER.realloc(ptr, layout, new_size) };
         if !p.is_null() {
             account(new_size as isize - layout.size() as isize);
         }

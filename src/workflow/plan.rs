@@ -72,6 +72,7 @@ pub fn plan(
     let mut memo = BTreeMap::new();
     let mut stat = StatCache::open(cache.root().join("stat.json"));
     let mut rows = Vec::with_capacity(closure.len());
+    let listing = cache.listing();
     for &i in closure {
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
@@ -116,10 +117,10 @@ pub fn plan(
         keys.insert(i, key.clone());
         let (state, reason) = if forced.contains(&i) {
             (State::Stale, "forced (--force)".to_string())
-        } else if cache.contains(&key) {
+        } else if cache.contains_listed(&listing, &key) {
             (State::Fresh, "cached".to_string())
         } else {
-            match cache.pointer(&inst.id) {
+            match cache.pointer_listed(&listing, &inst.id) {
                 Some(old) => (State::Stale, parts.diff_reason(&old)),
                 None => (State::Missing, "never run".to_string()),
             }
