@@ -10,7 +10,8 @@
 #
 # Usage: benches/scale_million_events.sh [BUCKLE_BINARY] [EVENTS] [STEPS...]
 #   default binary $CARGO_TARGET_DIR/release/buckle (or target/release/buckle), 1000000 events,
-#   steps `logistic velocity_logistic`.
+#   steps `logistic velocity_logistic`; STEPS `all` runs the whole workflow (every panel and the
+#   report, at --jobs 2) and prints the report's size.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-${CARGO_TARGET_DIR:-$repo/target}/release/buckle}
@@ -18,6 +19,7 @@ events=${2:-1000000}
 shift $(( $# > 2 ? 2 : $# ))
 steps=("$@")
 [ ${#steps[@]} -gt 0 ] || steps=(logistic velocity_logistic)
+[ "${steps[*]}" != all ] || steps=(--jobs 2)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp "$repo/workflow.yaml" "$tmp/"
@@ -29,3 +31,4 @@ cd "$tmp"
 /usr/bin/time -v "$bin" run "${steps[@]}" 2> time.log > /dev/null || { grep -v "^\s" time.log; exit 1; }
 grep -E '^buckle:' time.log | tail -n 8
 grep -E 'Elapsed \(wall clock\)|Maximum resident set size|User time|System time' time.log
+[ ! -f reports/index.html ] || echo "reports/index.html: $(du -h reports/index.html | cut -f1)"

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use super::broken::{BreakLayout, BrokenAxis, draw_with_optional_break, within};
+use super::broken::{BreakLayout, BrokenAxis, LinChart, draw_with_optional_break, within};
 use super::common::{Axis, finite_points, padded, render, span};
 use crate::figures::FigureError;
 use crate::figures::error::draw_err;
@@ -52,7 +52,7 @@ pub fn two_class_scatter(spec: &TwoClassScatter) -> Result<String, FigureError> 
                 // light first so the buckled (dark) events stay visible where they overlap
                 let a = chart
                     .draw_series(
-                        within(&light, &r)
+                        one_per_pixel(chart, within(&light, &r))
                             .into_iter()
                             .map(|p| Circle::new(p, 3, light_c.filled())),
                     )
@@ -63,7 +63,7 @@ pub fn two_class_scatter(spec: &TwoClassScatter) -> Result<String, FigureError> 
                 }
                 let a = chart
                     .draw_series(
-                        within(&dark, &r)
+                        one_per_pixel(chart, within(&dark, &r))
                             .into_iter()
                             .map(|p| Circle::new(p, 3, dark_c.filled())),
                     )
@@ -80,6 +80,18 @@ pub fn two_class_scatter(spec: &TwoClassScatter) -> Result<String, FigureError> 
             },
         )
     })
+}
+
+/// The points of one class, the first of each that lands on the same output pixel. The SVG
+/// backend writes integer pixel coordinates, so later points there would draw the very same
+/// circle again in the same colour: leaving them out changes no pixel of the figure, and keeps a
+/// species with a million events at one circle per occupied pixel instead of a 90 MB panel.
+fn one_per_pixel(chart: &LinChart<'_, '_>, points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let mut seen = std::collections::HashSet::with_capacity(points.len().min(1 << 16));
+    points
+        .into_iter()
+        .filter(|p| seen.insert(chart.backend_coord(p)))
+        .collect()
 }
 
 #[cfg(test)]
@@ -113,5 +125,35 @@ mod tests {
         );
         // 4 finite events + 2 legend markers
         assert_eq!(svg.matches("<circle").count(), 6);
+    }
+
+    /// Events on the same pixel draw one circle, and the SVG is otherwise the same text: the
+    /// figure a million events give is the figure their distinct pixels give.
+    #[test]
+    fn coincident_pixels_draw_once_and_change_nothing() {
+        let base = TwoClassScatter {
+            size: Size::WIDE,
+            x: Axis::new("Filament length L", "µm"),
+            y: Axis::new("Velocity v₀", "µm/s"),
+            colour: style::KAMPTONEMA_ANIMALE,
+            dark: vec![(300.0, 1.0), (350.0, 2.0)],
+            dark_label: "buckled".into(),
+            light: vec![(100.0, 1.0), (150.0, 1.5)],
+            light_label: "not buckled".into(),
+            median_line: vec![(200.0, 0.5), (260.0, 2.5)],
+            broken: None,
+        };
+        let mut crowded = base.clone();
+        // 1e-6 of the span apart: far below a pixel
+        for k in 1..1000 {
+            crowded.dark.push((300.0 + 1e-9 * f64::from(k), 1.0));
+            crowded.light.push((150.0, 1.5 - 1e-9 * f64::from(k)));
+        }
+        let (a, b) = (
+            two_class_scatter(&base).unwrap(),
+            two_class_scatter(&crowded).unwrap(),
+        );
+        assert_eq!(a, b);
+        assert_eq!(b.matches("<circle").count(), 6);
     }
 }
