@@ -22,6 +22,10 @@ impl StepKind for Fig2Panel {
     const NAME: &'static str = "fig2_panel";
     const VERSION: u32 = 7;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
         panel_reads([])
     }

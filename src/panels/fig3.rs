@@ -26,6 +26,10 @@ impl StepKind for Fig3Panel {
     const NAME: &'static str = "fig3_panel";
     const VERSION: u32 = 6;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         match p.panel.as_str() {
             "3e" | "3f" => panel_reads(

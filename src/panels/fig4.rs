@@ -29,6 +29,10 @@ impl StepKind for Fig4Panel {
     const NAME: &'static str = "fig4_panel";
     const VERSION: u32 = 7;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
         // 4a reads the extracted midlines as an input, not the data files
         panel_reads([])

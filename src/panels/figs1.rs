@@ -20,6 +20,10 @@ impl StepKind for FigS1Panel {
     const NAME: &'static str = "figs1_panel";
     const VERSION: u32 = 6;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
         panel_reads([])
     }

@@ -19,6 +19,10 @@ impl StepKind for FigS4Panel {
     const NAME: &'static str = "figs4_panel";
     const VERSION: u32 = 6;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(p: &PanelParams, _: Option<&str>) -> Vec<String> {
         panel_reads(
             p.species

@@ -21,6 +21,10 @@ impl StepKind for FigS5Panel {
     const NAME: &'static str = "figs5_panel";
     const VERSION: u32 = 6;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
         panel_reads([])
     }

@@ -27,6 +27,10 @@ impl StepKind for FigS6Panel {
     const NAME: &'static str = "figs6_panel";
     const VERSION: u32 = 7;
 
+    fn check(p: &PanelParams) -> std::result::Result<(), String> {
+        p.check()
+    }
+
     fn reads(_: &PanelParams, _: Option<&str>) -> Vec<String> {
         panel_reads([])
     }

@@ -37,6 +37,18 @@ pub struct PanelParams {
 }
 
 impl PanelParams {
+    /// At most 64 species, none twice (each must also be in the manifest, checked when the
+    /// panel runs).
+    pub fn check(&self) -> std::result::Result<(), String> {
+        crate::workflow::kind::bounded("species (its length)", self.species.len(), 0..=64)?;
+        for (i, s) in self.species.iter().enumerate() {
+            if self.species[..i].contains(s) {
+                return Err(format!("species lists '{s}' twice"));
+            }
+        }
+        Ok(())
+    }
+
     /// The one species this panel shows.
     pub fn one_species(&self) -> Result<&str> {
         match self.species.as_slice() {

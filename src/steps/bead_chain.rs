@@ -17,6 +17,7 @@ use crate::simulate::runs::{
     CollisionModel, PaperRuns, ThresholdSweep, paper_runs, sweep_beads, threshold_sweep,
 };
 use crate::simulate::scene::{DEFAULT_TOLERANCE, IntegratorKind};
+use crate::workflow::kind::{bounded, bounded_each};
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 fn failed(e: SimulateError) -> Error {
@@ -62,6 +63,16 @@ fn default_margin() -> f64 {
 }
 
 impl ChainParams {
+    /// `lc_sigma` in 5..=500 bead diameters (a chain of up to 3.2·Lc has that many beads
+    /// times 3.2), `k_bond` in 10..=10⁸, the implicit `tolerance` in 10⁻¹⁰..=0.1 and the
+    /// explicit `stability_margin` in (0, 1].
+    pub fn check(&self) -> std::result::Result<(), String> {
+        bounded("lc_sigma", self.lc_sigma, 5.0..=500.0)?;
+        bounded("k_bond", self.k_bond, 10.0..=1.0e8)?;
+        bounded("tolerance", self.tolerance, 1e-10..=0.1)?;
+        bounded("stability_margin", self.stability_margin, 1e-3..=1.0)
+    }
+
     fn apply(&self, mut m: CollisionModel) -> Result<CollisionModel> {
         if !(self.lc_sigma > 1.0
             && self.k_bond > 0.0
@@ -105,6 +116,12 @@ impl StepKind for BeadChainRuns {
     const NAME: &'static str = "bead_chain_runs";
     const VERSION: u32 = 2;
 
+    /// The chain's ranges ([`ChainParams::check`]) and 2..=10,000 `frames`.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        p.chain.check()?;
+        bounded("frames", p.frames, 2..=10_000)
+    }
+
     fn run(p: &RunsParams, ctx: &StepContext) -> Result<StepOutput<PaperRuns>> {
         let gc = ctx
             .input::<CriticalActivity>("critical_gamma")?
@@ -142,6 +159,21 @@ impl StepKind for BeadChainSweep {
     type Output = ThresholdSweep;
     const NAME: &'static str = "bead_chain_sweep";
     const VERSION: u32 = 2;
+
+    /// The chain's ranges and a length window 0.1 ≤ `from_lc` < `to_lc` ≤ 10 (in Lc; every
+    /// bead count in it is one simulation).
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        p.chain.check()?;
+        bounded("from_lc", p.from_lc, 0.1..=10.0)?;
+        bounded("to_lc", p.to_lc, 0.1..=10.0)?;
+        if p.from_lc >= p.to_lc {
+            return Err(format!(
+                "from_lc = {} must lie below to_lc = {}",
+                p.from_lc, p.to_lc
+            ));
+        }
+        Ok(())
+    }
 
     fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ThresholdSweep>> {
         let gc = ctx
@@ -196,6 +228,13 @@ impl StepKind for BeadChainAccuracy {
     type Output = AccuracyTable;
     const NAME: &'static str = "bead_chain_accuracy";
     const VERSION: u32 = 3;
+
+    /// Up to 16 `stability_margins` in (0, 1] (fractions of the explicit stability limit) and
+    /// 16 `tolerances` in 10⁻¹⁰..=0.1.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded_each("stability_margins", &p.stability_margins, 16, 1e-3..=1.0)?;
+        bounded_each("tolerances", &p.tolerances, 16, 1e-10..=0.1)
+    }
 
     fn run(p: &AccuracyParams, ctx: &StepContext) -> Result<StepOutput<AccuracyTable>> {
         let gc = ctx

@@ -13,6 +13,7 @@ use crate::analysis::bending::{
 use crate::analysis::comparison::{BendingComparison, compare_bending_moduli};
 use crate::dataset::load::BENDING_FILE;
 use crate::error::{Error, Result};
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct BendingModuli;
@@ -66,6 +67,14 @@ impl StepKind for BendingModuli {
     type Output = BendingOutput;
     const NAME: &'static str = "bending_moduli";
     const VERSION: u32 = 2;
+
+    /// `span_um`, where given, in 1..=10,000 µm (a pillar pitch).
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        match p.span_um {
+            Some(span) => bounded("span_um", span, 1.0..=10_000.0),
+            None => Ok(()),
+        }
+    }
 
     fn reads(_: &BendingParams, species: Option<&str>) -> Vec<String> {
         species

@@ -70,13 +70,8 @@ impl StepKind for BucklingLogistic {
     fn check(p: &Self::Params) -> std::result::Result<(), String> {
         bounded("bootstrap", p.bootstrap, 1..=MAX_REPLICATES)?;
         bounded("curve_points", p.curve_points, 2..=MAX_POINTS)?;
-        if !(p.bin_width_um.is_finite() && p.bin_width_um > 0.0) {
-            return Err(format!(
-                "bin_width_um = {} must be a positive length",
-                p.bin_width_um
-            ));
-        }
-        Ok(())
+        // a bin narrower than 0.1 µm is below any length measurement; the bins are drawn
+        bounded("bin_width_um", p.bin_width_um, 0.1..=10_000.0)
     }
 
     fn reads(_: &BucklingParams, species: Option<&str>) -> Vec<String> {

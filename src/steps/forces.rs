@@ -9,6 +9,7 @@ use super::keys::{self, Quantity, Stat};
 use super::theory::CriticalActivity;
 use crate::analysis::forces::{ActiveForce, active_force_density};
 use crate::error::Result;
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct ActiveForceStep;
@@ -30,6 +31,11 @@ impl StepKind for ActiveForceStep {
     type Output = ActiveForce;
     const NAME: &'static str = "active_force";
     const VERSION: u32 = 1;
+
+    /// `draws` in 100..=10,000,000: the Monte-Carlo sample of (B, Lc) is held in memory.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("draws", p.draws, 100..=10_000_000)
+    }
 
     fn run(p: &ActiveForceParams, ctx: &StepContext) -> Result<StepOutput<ActiveForce>> {
         let sp = ctx.species()?.to_string();

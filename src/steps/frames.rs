@@ -37,6 +37,7 @@ use crate::figures::raster::{Band, Camera, RasterFrame, catmull_rom, render_fram
 use crate::profile_fit::{EventContours, MeasuredFrame, group_events};
 use crate::synth::EVENTS_TRUTH_FILE;
 use crate::synth::events::{TrackedEvent, TrackedEvents};
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput, Table};
 
 /// Width of the trap's wall edge in the micrographs.
@@ -482,6 +483,17 @@ impl StepKind for Midlines {
     type Output = MidlineOutput;
     const NAME: &'static str = "midlines";
     const VERSION: u32 = 1;
+
+    /// `point_spacing_um` in 0.01..=100 µm; extraction: smoothing 0..=50 px, threshold
+    /// fraction 0.01..=0.99 of the peak, spacing 0.1..=100 px, 0..=20 ridge refinements.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("point_spacing_um", p.point_spacing_um, 0.01..=100.0)?;
+        let e = &p.extraction;
+        bounded("smoothing_px", e.smoothing_px, 0.0..=50.0)?;
+        bounded("threshold_fraction", e.threshold_fraction, 0.01..=0.99)?;
+        bounded("spacing_px", e.spacing_px, 0.1..=100.0)?;
+        bounded("refinements", e.refinements, 0..=20)
+    }
 
     fn reads(_: &MidlineParams, species: Option<&str>) -> Vec<String> {
         species

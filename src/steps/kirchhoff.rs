@@ -22,9 +22,43 @@ use crate::theory::accuracy::{
 };
 use crate::theory::kirchhoff::run::RunOptions;
 use crate::theory::sweep::{ProfileEntry, ProfileLibrary, library_gammas, profile_library};
+use crate::workflow::kind::{bounded, bounded_each};
 use crate::workflow::{Artifact, StepContext, StepKind, StepOutput, Table};
 
 pub struct KirchhoffSweep;
+
+/// Most segments a method-of-lines run may use (the banded solve is O(n) per step, the
+/// snapshots O(n) each: 2048 is minutes, not hours).
+const MAX_SEGMENTS: usize = 2048;
+
+/// The ranges of a buckling run's options: `n` in 8..=2048 segments, head angles in
+/// (0, π] rad with the initial one below 0.5 rad and below the final, `rtol` in
+/// 10⁻¹²..=0.5, 2..=10,000 `snapshots`, 1..=10⁷ `max_steps`, Jacobian reuse 1..=10,000
+/// steps and 1..=10⁸ growth times.
+pub fn check_run_options(o: &RunOptions) -> std::result::Result<(), String> {
+    bounded("n", o.n, 8..=MAX_SEGMENTS)?;
+    bounded("initial_head_angle", o.initial_head_angle, 1e-12..=0.5)?;
+    bounded(
+        "final_head_angle",
+        o.final_head_angle,
+        1e-6..=std::f64::consts::PI,
+    )?;
+    if o.initial_head_angle >= o.final_head_angle {
+        return Err(format!(
+            "initial_head_angle = {} must lie below final_head_angle = {}",
+            o.initial_head_angle, o.final_head_angle
+        ));
+    }
+    bounded("rtol", o.rtol, 1e-12..=0.5)?;
+    bounded("snapshots", o.snapshots, 2..=10_000)?;
+    bounded("max_steps", o.max_steps, 1..=10_000_000)?;
+    bounded("max_jacobian_age", o.max_jacobian_age, 1..=10_000)?;
+    bounded(
+        "max_time_growth_units",
+        o.max_time_growth_units,
+        1.0..=1.0e8,
+    )
+}
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -209,6 +243,27 @@ impl StepKind for KirchhoffSweep {
     /// 3: analytic Jacobian and banded stages; the snapshots moved to a Parquet table.
     const VERSION: u32 = 3;
 
+    /// `count` in 2..=300 runs, Γ from `first_over_critical` in (1, 10]·Γc to
+    /// `length_ratio_max`³·Γc with L/Lc in [1.01, 30] (and above the first), and the run
+    /// options' ranges ([`check_run_options`]).
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("count", p.count, 2..=300)?;
+        bounded(
+            "first_over_critical",
+            p.first_over_critical,
+            1.000_001..=10.0,
+        )?;
+        bounded("length_ratio_max", p.length_ratio_max, 1.01..=30.0)?;
+        if p.first_over_critical >= p.length_ratio_max.powi(3) {
+            return Err(format!(
+                "first_over_critical = {} must lie below length_ratio_max³ = {}",
+                p.first_over_critical,
+                p.length_ratio_max.powi(3)
+            ));
+        }
+        check_run_options(&p.options)
+    }
+
     fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<LibraryRecord>> {
         if p.count < 2 || p.first_over_critical <= 1.0 || p.length_ratio_max <= 1.0 {
             return Err(Error::input(
@@ -284,6 +339,16 @@ impl StepKind for KirchhoffAccuracy {
     type Output = TheoryAccuracy;
     const NAME: &'static str = "kirchhoff_accuracy";
     const VERSION: u32 = 1;
+
+    /// Up to 16 each of `gammas` (1..=10⁶), `ns` (8..=2048) and `rtols` (10⁻¹²..=0.5); the
+    /// reference run at `reference_n` in 8..=4096 and `reference_rtol` in 10⁻¹²..=0.5.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded_each("gammas", &p.gammas, 16, 1.0..=1.0e6)?;
+        bounded_each("ns", &p.ns, 16, 8..=MAX_SEGMENTS)?;
+        bounded_each("rtols", &p.rtols, 16, 1e-12..=0.5)?;
+        bounded("reference_n", p.reference_n, 8..=2 * MAX_SEGMENTS)?;
+        bounded("reference_rtol", p.reference_rtol, 1e-12..=0.5)
+    }
 
     fn run(p: &AccuracyParams, _ctx: &StepContext) -> Result<StepOutput<TheoryAccuracy>> {
         let base = RunOptions::default();

@@ -295,6 +295,35 @@ fn recovery(ctx: &StepContext, sp: &str, fits: &[FittedEvent]) -> Result<Option<
 
 pub struct ProfileFitAccuracy;
 
+/// The accuracy study's event set: 1..=1000 events, Γ/Γc in [1.01, 1000] with lo < hi, lengths
+/// in [1, 10,000] µm with lo < hi, t₀ in (0, 10⁶] s, 2..=1000 frames, noise 0..=100 µm, the
+/// library's Γ/Γc in [1.001, 10⁴] with lo < hi and 8..=512 segments, B in (0, 10⁻¹⁰] J·m.
+/// Any u64 is a seed.
+pub fn check_setup(s: &AccuracySetup) -> std::result::Result<(), String> {
+    let ordered = |name: &str, r: [f64; 2], range: std::ops::RangeInclusive<f64>| {
+        bounded(&format!("{name}[0]"), r[0], range.clone())?;
+        bounded(&format!("{name}[1]"), r[1], range)?;
+        if r[0] < r[1] {
+            Ok(())
+        } else {
+            Err(format!("{name} = [{}, {}] must be increasing", r[0], r[1]))
+        }
+    };
+    bounded("n_events", s.n_events, 1..=1000)?;
+    ordered("gamma_ratio_range", s.gamma_ratio_range, 1.01..=1000.0)?;
+    ordered("length_um_range", s.length_um_range, 1.0..=10_000.0)?;
+    bounded("t0_s", s.t0_s, 1e-6..=1e6)?;
+    bounded("frames", s.frames, 2.0..=1000.0)?;
+    bounded(
+        "localisation_noise_um",
+        s.localisation_noise_um,
+        0.0..=100.0,
+    )?;
+    ordered("library_ratio_range", s.library_ratio_range, 1.001..=1.0e4)?;
+    bounded("library_segments", s.library_segments, 8..=512)?;
+    bounded("bending_modulus_Jm", s.bending_modulus_Jm, 1e-30..=1e-10)
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AccuracyParams {
@@ -340,6 +369,21 @@ impl StepKind for ProfileFitAccuracy {
     type Output = ProfileAccuracy;
     const NAME: &'static str = "profile_fit_accuracy";
     const VERSION: u32 = 1;
+
+    /// Up to 32 `cases`, each with 2..=200 library Γ values, 2..=1000 snapshots and 0..=1000
+    /// bootstrap replicates; a given `setup` within [`check_setup`]'s ranges.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("cases (its length)", p.cases.len(), 1..=32)?;
+        for c in &p.cases {
+            bounded("gamma_count", c.gamma_count, 2..=200)?;
+            bounded("snapshots", c.snapshots, 2..=1000)?;
+            bounded("bootstrap_replicates", c.bootstrap_replicates, 0..=1000)?;
+        }
+        match &p.setup {
+            Some(s) => check_setup(s),
+            None => Ok(()),
+        }
+    }
 
     fn run(p: &AccuracyParams, _ctx: &StepContext) -> Result<StepOutput<ProfileAccuracy>> {
         let setup = p.setup.clone().unwrap_or_default();

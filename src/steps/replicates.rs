@@ -13,6 +13,7 @@ use crate::error::{Error, Result};
 use crate::stats::quantile::quantile_sorted;
 use crate::synth::read_spec;
 use crate::synth::replicates::bending_p_values;
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 pub struct BendingReplicates;
@@ -54,6 +55,12 @@ impl StepKind for BendingReplicates {
     type Output = Option<PReplicates>;
     const NAME: &'static str = "bending_p_replicates";
     const VERSION: u32 = 1;
+
+    /// `replicates` in 2..=20,000 (200 take about a second); `paper_p_value` a probability.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("replicates", p.replicates, 2..=20_000)?;
+        bounded("paper_p_value", p.paper_p_value, f64::MIN_POSITIVE..=1.0)
+    }
 
     fn reads(_: &ReplicateParams, _: Option<&str>) -> Vec<String> {
         vec![

@@ -6,6 +6,7 @@ use super::errors::theory as failed;
 use super::keys;
 use crate::error::{Error, Result};
 use crate::theory;
+use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 /// Γc from the hypergeometric force condition, checked against rotor shooting, plus Euler's
@@ -40,6 +41,11 @@ impl StepKind for CriticalActivity {
     type Output = CriticalActivityOutput;
     const NAME: &'static str = "critical_activity";
     const VERSION: u32 = 1;
+
+    /// `roots` in 1..=20: the hypergeometric condition's smallest roots, each one more bracket.
+    fn check(p: &Self::Params) -> std::result::Result<(), String> {
+        bounded("roots", p.roots, 1..=20)
+    }
 
     fn run(
         p: &CriticalActivityParams,

@@ -130,6 +130,21 @@ pub fn bounded<T: PartialOrd + std::fmt::Display>(
     }
 }
 
+/// [`bounded`] for every element of a list, whose length must be in `1..=max_len` (each element
+/// costs a run of its own: a list is a memory-heavy parameter too).
+pub fn bounded_each<T: PartialOrd + std::fmt::Display + Copy>(
+    name: &str,
+    values: &[T],
+    max_len: usize,
+    range: std::ops::RangeInclusive<T>,
+) -> std::result::Result<(), String> {
+    bounded(&format!("{name} (its length)"), values.len(), 1..=max_len)?;
+    for (i, v) in values.iter().enumerate() {
+        bounded(&format!("{name}[{i}]"), *v, range.clone())?;
+    }
+    Ok(())
+}
+
 /// The object-safe face of a [`StepKind`], as the engine stores it.
 pub trait DynKind: Send + Sync {
     fn name(&self) -> &'static str;
