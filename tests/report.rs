@@ -231,17 +231,22 @@ fn partial_run_computes_only_the_panels_closure() {
         stderr(&o)
     );
     let html = std::fs::read_to_string(dir.path().join("reports/index.html")).expect("report");
-    assert!(html.contains("<figure id=\"fig3d\""));
+    let figure = |id: &str| {
+        let at = html
+            .find(&format!("<figure id=\"{id}\""))
+            .unwrap_or_else(|| panic!("{id} has no place in the report"));
+        let rest = &html[at..];
+        rest[..rest.find("</figure>").expect("figure end")].to_string()
+    };
+    assert!(!figure("fig3d").contains("not computed yet"));
+    // every other panel keeps its place, as a placeholder naming the command that draws it
     for other in PANELS.iter().filter(|p| **p != "fig3d") {
+        let f = figure(other);
         assert!(
-            !html.contains(&format!("<figure id=\"{other}\"")),
-            "{other} drawn by a run of fig3d"
+            f.contains("not computed yet") && f.contains(&format!("buckle run {other}")),
+            "{other} drawn by a run of fig3d, or no placeholder: {f:.400}"
         );
     }
-    assert!(
-        html.contains("not part of this run"),
-        "missing sections are noted"
-    );
     let o = buckle(dir.path(), &["plan", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).expect("plan --json");

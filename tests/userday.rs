@@ -135,6 +135,24 @@ fn gc_removes_only_what_the_workflow_cannot_reach() {
     assert_eq!(listed, 3, "the three --set entries: {}", stdout(&o));
     assert!(stdout(&o).contains("buckling_logistic"), "{}", stdout(&o));
     assert_eq!(entries(), before, "a dry run removes nothing");
+    // the last two runs: the current one and bootstrap=22, whose entry is kept for `diff`
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["gc", "--dry-run", "--keep-runs", "2"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 2, "{}", stdout(&o));
+    // ... unless the cache must fit in a byte: then what the old runs used goes too
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["gc", "--dry-run", "--keep-runs", "2", "--max-size", "1B"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 3, "{}", stdout(&o));
+    let o = run(&buckle_bin(), p.path(), &["gc", "--max-size", "12 parsecs"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let o = run(&buckle_bin(), p.path(), &["gc"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(entries(), before - 3);
@@ -176,6 +194,68 @@ fn diff_names_the_parameter_and_the_changed_results() {
         !text.contains("step    calibration"),
         "unchanged steps are not listed: {text}"
     );
+    // the same as JSON, with absolute and relative change of each number
+    let o = run(&buckle_bin(), p.path(), &["diff", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let d: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("diff --json");
+    assert_eq!(d["params"][0]["name"], "bending.span_um");
+    assert_eq!(d["params"][0]["to"], 45.0);
+    let step = d["steps"]
+        .as_array()
+        .expect("steps")
+        .iter()
+        .find(|s| s["id"] == bending)
+        .expect("the bending step");
+    let median = step["results"]
+        .as_array()
+        .expect("results")
+        .iter()
+        .find(|c| c["name"] == "species.oscillatoria_lutea.bending_modulus_Jm.median")
+        .expect("the median");
+    let (from, to) = (
+        median["from"].as_f64().expect("from"),
+        median["to"].as_f64().expect("to"),
+    );
+    let relative = median["relative"].as_f64().expect("relative");
+    assert!(
+        (relative - (to - from) / from.abs()).abs() < 1e-12,
+        "{median}"
+    );
+    // B = Δx³/48 · dP/dd: the span enters cubed (45 µm against the 80 µm default)
+    assert!(
+        (to / from - (45.0f64 / 80.0).powi(3)).abs() < 1e-9,
+        "{median}"
+    );
+}
+
+#[test]
+fn dag_draws_a_targets_closure_coloured_by_state_and_quiet_is_quiet() {
+    let p = project();
+    let o = run(&buckle_bin(), p.path(), &["run", "--quiet", "fig3b"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "", "--quiet says nothing when all is well");
+    let o = run(&buckle_bin(), p.path(), &["dag", "fig3c", "--state"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dot = stdout(&o);
+    let nodes: Vec<&str> = dot.lines().filter(|l| l.contains("[label=")).collect();
+    assert_eq!(nodes.len(), 2, "fig3c and its logistic fit: {dot}");
+    assert!(
+        dot.contains("\"logistic/kamptonema_animale\" -> \"fig3c\""),
+        "{dot}"
+    );
+    // fig3b's run made K. animale's fit? No: fig3b is O. lutea's; fig3c's closure is missing
+    assert!(
+        nodes.iter().all(|n| n.contains("tooltip=\"missing\"")),
+        "{dot}"
+    );
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["dag", "fig3b", "--state", "--format", "mermaid"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("class n"), "{}", stdout(&o));
+    assert!(stdout(&o).contains(" fresh\n"), "{}", stdout(&o));
 }
 
 #[test]

@@ -22,6 +22,9 @@ pub struct Common {
     /// Worker threads, at least 1 (default: all cores).
     #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
+    /// Say only what went wrong: no progress, no line per step, no summary.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
 }
 
 /// Write `text` to stdout. A reader that closed the pipe (`buckle plan | head -1`) wanted no

@@ -2,12 +2,14 @@
 //! diff` in one): the `--set` overrides, the code (source fingerprint), the steps whose keys
 //! differ, and for those, every results.json key whose value changed (read from the two cache
 //! entries, while the cache still holds them). A and B are run ids from `.buckle/runs/`
-//! (or a unique prefix); by default the two newest runs.
+//! (or a unique prefix); by default the two newest runs. Numbers that changed carry their
+//! absolute and relative change; `--json` prints the same as one object.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+use serde::Serialize;
 use serde_json::Value;
 
 use super::Common;
@@ -57,7 +59,182 @@ fn show(v: Option<&Value>) -> String {
     v.map_or("(unset)".to_string(), Value::to_string)
 }
 
-pub fn diff(common: &Common, a: Option<&str>, b: Option<&str>) -> Result<i32> {
+/// One value that differs between the runs; for two numbers, the absolute change and the
+/// relative one (to the first, when it is not zero).
+#[derive(Debug, Serialize)]
+struct Change {
+    name: String,
+    from: Option<Value>,
+    to: Option<Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    absolute: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    relative: Option<f64>,
+}
+
+impl Change {
+    fn new(name: &str, from: Option<&Value>, to: Option<&Value>) -> Change {
+        let (x, y) = (from.and_then(Value::as_f64), to.and_then(Value::as_f64));
+        let absolute = x.zip(y).map(|(x, y)| y - x);
+        let relative = x
+            .zip(absolute)
+            .and_then(|(x, d)| (x != 0.0).then(|| d / x.abs()));
+        Change {
+            name: name.to_string(),
+            from: from.cloned(),
+            to: to.cloned(),
+            absolute,
+            relative,
+        }
+    }
+
+    /// `name: from -> to (+d, +r %)`.
+    fn line(&self) -> String {
+        let mut out = format!(
+            "{}: {} -> {}",
+            self.name,
+            show(self.from.as_ref()),
+            show(self.to.as_ref())
+        );
+        match (self.absolute, self.relative) {
+            (Some(d), Some(r)) => out.push_str(&format!(" ({d:+.4e}, {:+.3} %)", 100.0 * r)),
+            (Some(d), None) => out.push_str(&format!(" ({d:+.4e})")),
+            _ => {}
+        }
+        out
+    }
+}
+
+/// A step whose key differs, or that only one run has.
+#[derive(Debug, Serialize)]
+struct StepChange {
+    id: String,
+    from_key: Option<String>,
+    to_key: Option<String>,
+    /// `None`: an entry is no longer cached, so the results were not compared.
+    results: Option<Vec<Change>>,
+}
+
+/// Everything `buckle diff` reports, as text or as `--json`.
+#[derive(Debug, Serialize)]
+struct RunDiff {
+    from_run: String,
+    to_run: String,
+    params: Vec<Change>,
+    /// The source fingerprints, when they differ.
+    code: Option<[String; 2]>,
+    steps: Vec<StepChange>,
+}
+
+fn compare(ra: &RunRecord, rb: &RunRecord, cache: &Cache) -> RunDiff {
+    let names: BTreeSet<&String> = ra.overrides.keys().chain(rb.overrides.keys()).collect();
+    let params = names
+        .into_iter()
+        .filter(|n| ra.overrides.get(*n) != rb.overrides.get(*n))
+        .map(|n| Change::new(n, ra.overrides.get(n), rb.overrides.get(n)))
+        .collect();
+    let code = (ra.source_fingerprint != rb.source_fingerprint)
+        .then(|| [ra.source_fingerprint.clone(), rb.source_fingerprint.clone()]);
+    let key_of = |r: &RunRecord| -> BTreeMap<String, String> {
+        r.steps
+            .iter()
+            .map(|s| (s.id.clone(), s.key.clone()))
+            .collect()
+    };
+    let (ka, kb) = (key_of(ra), key_of(rb));
+    let ids: BTreeSet<&String> = ka.keys().chain(kb.keys()).collect();
+    let mut steps = Vec::new();
+    for id in ids {
+        let (x, y) = (ka.get(id), kb.get(id));
+        if x == y {
+            continue;
+        }
+        let results = match (x, y) {
+            (Some(x), Some(y)) => match (cache.summary(x), cache.summary(y)) {
+                (Ok(sx), Ok(sy)) => {
+                    let keys: BTreeSet<&String> =
+                        sx.results.keys().chain(sy.results.keys()).collect();
+                    Some(
+                        keys.into_iter()
+                            .filter(|k| sx.results.get(*k) != sy.results.get(*k))
+                            .map(|k| Change::new(k, sx.results.get(k), sy.results.get(k)))
+                            .collect(),
+                    )
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        steps.push(StepChange {
+            id: id.clone(),
+            from_key: x.cloned(),
+            to_key: y.cloned(),
+            results,
+        });
+    }
+    RunDiff {
+        from_run: ra.run_id.clone(),
+        to_run: rb.run_id.clone(),
+        params,
+        code,
+        steps,
+    }
+}
+
+fn text_of(d: &RunDiff) -> String {
+    let short = |k: &str| k.get(..12).unwrap_or(k).to_string();
+    let mut text = String::new();
+    let _ = writeln!(text, "runs {} -> {}", d.from_run, d.to_run);
+    for c in &d.params {
+        let _ = writeln!(text, "param   {}", c.line());
+    }
+    if let Some([a, b]) = &d.code {
+        let _ = writeln!(
+            text,
+            "code    source fingerprint {} -> {}",
+            short(a),
+            short(b)
+        );
+    }
+    let mut changed = 0usize;
+    for s in &d.steps {
+        match (&s.from_key, &s.to_key) {
+            (Some(x), Some(y)) => {
+                changed += 1;
+                let _ = writeln!(text, "step    {}: key {} -> {}", s.id, short(x), short(y));
+                match &s.results {
+                    Some(r) if r.is_empty() => {
+                        let _ = writeln!(text, "        (its results.json keys are unchanged)");
+                    }
+                    Some(r) => {
+                        for c in r {
+                            let _ = writeln!(text, "result  {}", c.line());
+                        }
+                    }
+                    None => {
+                        let _ = writeln!(
+                            text,
+                            "        (results not compared: an entry is no longer cached)"
+                        );
+                    }
+                }
+            }
+            (Some(_), None) => {
+                let _ = writeln!(text, "step    {}: only in {}", s.id, d.from_run);
+            }
+            (None, Some(_)) => {
+                let _ = writeln!(text, "step    {}: only in {}", s.id, d.to_run);
+            }
+            (None, None) => {}
+        }
+    }
+    if changed == 0 {
+        let _ = writeln!(text, "no step's key differs");
+    }
+    text
+}
+
+pub fn diff(common: &Common, a: Option<&str>, b: Option<&str>, json: bool) -> Result<i32> {
     let project = Project::locate(common)?;
     let runs = run_files(&project.runs_dir());
     let (pa, pb) = match (a, b) {
@@ -80,77 +257,14 @@ pub fn diff(common: &Common, a: Option<&str>, b: Option<&str>) -> Result<i32> {
     };
     let (ra, rb) = (read_run(&pa)?, read_run(&pb)?);
     let cache = Cache::open(&project.cache_dir)?;
-    let mut text = String::new();
-    let _ = writeln!(text, "runs {} -> {}", ra.run_id, rb.run_id);
-    let names: BTreeSet<&String> = ra.overrides.keys().chain(rb.overrides.keys()).collect();
-    for n in names {
-        let (x, y) = (ra.overrides.get(n), rb.overrides.get(n));
-        if x != y {
-            let _ = writeln!(text, "param   {n}: {} -> {}", show(x), show(y));
-        }
-    }
-    if ra.source_fingerprint != rb.source_fingerprint {
-        let _ = writeln!(
-            text,
-            "code    source fingerprint {} -> {}",
-            &ra.source_fingerprint.get(..12).unwrap_or(""),
-            &rb.source_fingerprint.get(..12).unwrap_or("")
-        );
-    }
-    let key_of = |r: &RunRecord| -> BTreeMap<String, String> {
-        r.steps
-            .iter()
-            .map(|s| (s.id.clone(), s.key.clone()))
-            .collect()
+    let d = compare(&ra, &rb, &cache);
+    let text = if json {
+        let mut t = serde_json::to_string_pretty(&d).map_err(|e| Error::failed(e.to_string()))?;
+        t.push('\n');
+        t
+    } else {
+        text_of(&d)
     };
-    let (ka, kb) = (key_of(&ra), key_of(&rb));
-    let ids: BTreeSet<&String> = ka.keys().chain(kb.keys()).collect();
-    let mut changed = 0usize;
-    for id in ids {
-        match (ka.get(id), kb.get(id)) {
-            (Some(x), Some(y)) if x == y => {}
-            (Some(x), Some(y)) => {
-                changed += 1;
-                let _ = writeln!(
-                    text,
-                    "step    {id}: key {} -> {}",
-                    &x[..12.min(x.len())],
-                    &y[..12.min(y.len())]
-                );
-                match (cache.summary(x), cache.summary(y)) {
-                    (Ok(sx), Ok(sy)) if sx.results == sy.results => {
-                        let _ = writeln!(text, "        (its results.json keys are unchanged)");
-                    }
-                    (Ok(sx), Ok(sy)) => {
-                        let keys: BTreeSet<&String> =
-                            sx.results.keys().chain(sy.results.keys()).collect();
-                        for k in keys {
-                            let (vx, vy) = (sx.results.get(k), sy.results.get(k));
-                            if vx != vy {
-                                let _ = writeln!(text, "result  {k}: {} -> {}", show(vx), show(vy));
-                            }
-                        }
-                    }
-                    _ => {
-                        let _ = writeln!(
-                            text,
-                            "        (results not compared: an entry is no longer cached)"
-                        );
-                    }
-                }
-            }
-            (Some(_), None) => {
-                let _ = writeln!(text, "step    {id}: only in {}", ra.run_id);
-            }
-            (None, Some(_)) => {
-                let _ = writeln!(text, "step    {id}: only in {}", rb.run_id);
-            }
-            (None, None) => {}
-        }
-    }
-    if changed == 0 {
-        let _ = writeln!(text, "no step's key differs");
-    }
     print_stdout(&text)?;
     Ok(0)
 }

@@ -68,8 +68,13 @@ pub enum Command {
     },
     /// Print the instance graph.
     Dag {
+        /// Only what these targets need (step ids, instances, panel ids); all if none.
+        targets: Vec<String>,
         #[arg(long, value_enum, default_value = "dot")]
         format: dag::Format,
+        /// Colour each node by its plan state (fresh, stale, missing); validates the data.
+        #[arg(long)]
+        state: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -145,6 +150,13 @@ pub enum Command {
         /// List the unreachable entries and their size; remove nothing.
         #[arg(long)]
         dry_run: bool,
+        /// Also keep the entries the last N recorded runs used (for `buckle diff`).
+        #[arg(long, default_value_t = 0, value_name = "N")]
+        keep_runs: usize,
+        /// Then drop entries kept for old runs, oldest first, until the cache fits in SIZE
+        /// (500MB, 2GiB); the current plan's entries are always kept.
+        #[arg(long, value_name = "SIZE")]
+        max_size: Option<String>,
         #[command(flatten)]
         common: Common,
     },
@@ -156,6 +168,10 @@ pub enum Command {
         a: Option<String>,
         /// Another run id; default: the newest run.
         b: Option<String>,
+        /// One JSON object: {from_run, to_run, params, code, steps: [{id, results}]}, each
+        /// change with from, to and, for numbers, absolute and relative.
+        #[arg(long)]
+        json: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -199,7 +215,12 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             json,
             common,
         } => plan::plan(app, &common, &targets, json),
-        Command::Dag { format, common } => dag::dag(app, &common, format),
+        Command::Dag {
+            targets,
+            format,
+            state,
+            common,
+        } => dag::dag(app, &common, &targets, format, state),
         Command::Verify {
             bless,
             reuse_cache,
@@ -222,7 +243,12 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             out.as_deref(),
             path,
         ),
-        Command::Gc { dry_run, common } => gc::gc(app, &common, dry_run),
+        Command::Gc {
+            dry_run,
+            keep_runs,
+            max_size,
+            common,
+        } => gc::gc(app, &common, dry_run, keep_runs, max_size.as_deref()),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             let mut out = Vec::new();
@@ -230,7 +256,9 @@ fn dispatch(app: App, command: Command) -> Result<i32> {
             common::print_stdout(&String::from_utf8_lossy(&out))?;
             Ok(0)
         }
-        Command::Diff { a, b, common } => diff::diff(&common, a.as_deref(), b.as_deref()),
+        Command::Diff { a, b, json, common } => {
+            diff::diff(&common, a.as_deref(), b.as_deref(), json)
+        }
         Command::Simulate { scene, out, json } => {
             simulate::simulate_cmd(&scene, out.as_deref(), json)
         }

@@ -22,6 +22,7 @@ pub enum ExecutorChoice {
 }
 
 pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice) -> Result<i32> {
+    crate::workflow::set_quiet(common.quiet);
     let (project, engine, outcome) = match choice {
         ExecutorChoice::Local => execute(app, common, targets, &Local)?,
         ExecutorChoice::Slurm => {
@@ -114,6 +115,9 @@ pub fn finish(
     let products_key = products::key(&outcome, &engine.overrides, &(app.stamp)(&project.root));
     // a step that ran (even with an unchanged key, `--force`) has new timings to report
     if ran == 0 && products::up_to_date(cache_root, &products_key, &files) {
+        if crate::workflow::quiet() {
+            return Ok(0);
+        }
         eprintln!(
             "buckle: {ran} ran, {cached} cached, {:.2} s; {} and the report are up to date",
             outcome.record.wall_s,
@@ -140,11 +144,14 @@ pub fn finish(
     }
     atomic_write(&results_path, text.as_bytes())?;
     products::save(cache_root, &products_key, &files)?;
-    eprintln!(
-        "buckle: {ran} ran, {cached} cached, {:.2} s; wrote {}",
-        outcome.record.wall_s,
-        results_path.display()
-    );
+    if !crate::workflow::quiet() {
+        let written: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        eprintln!(
+            "buckle: {ran} ran, {cached} cached, {:.2} s; wrote {}",
+            outcome.record.wall_s,
+            written.join(" and ")
+        );
+    }
     Ok(0)
 }
 

@@ -158,6 +158,7 @@ pub fn compare(reference: &Reference, actual: &Value) -> Vec<Drift> {
 /// Recompute everything — into a private, empty cache unless `reuse_cache` — and compare (or,
 /// with `bless`, rewrite the reference values).
 pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Result<i32> {
+    crate::workflow::set_quiet(common.quiet);
     // Removed when verify returns; the project's own cache is never touched.
     let private = if reuse_cache || common.cache_dir.is_some() {
         None

@@ -95,9 +95,12 @@ pub fn render(view: &RunView) -> Result<String> {
         if sections.iter().any(|s| s.id == fid) {
             continue;
         }
-        let declared = view.engine.spec.steps.iter().any(|s| {
-            s.id.starts_with(fid) && s.id[fid.len()..].chars().all(|c| c.is_ascii_lowercase())
-        });
+        let declared = view
+            .engine
+            .spec
+            .steps
+            .iter()
+            .any(|s| sections::paper_panel_of(&s.id, fid));
         let name = title.split(" — ").next().unwrap_or(title);
         notes.push(if declared {
             format!("{name}: not part of this run (run without targets for every panel)")

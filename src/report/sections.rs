@@ -69,6 +69,20 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
             )),
         }
     }
+    // A paper panel the workflow declares but no run has computed yet keeps its place, as a
+    // placeholder that says how to make it.
+    for (order, inst) in view.engine.graph.instances.iter().enumerate() {
+        let step = &view.engine.spec.steps[inst.step];
+        if inst.species.is_some()
+            || !KINDS.contains(&step.kind.as_str())
+            || view.outcome.artifacts.contains_key(&inst.id)
+        {
+            continue;
+        }
+        if let Some((fid, _)) = FIGURES.iter().find(|(f, _)| paper_panel_of(&inst.id, f)) {
+            panels.push((order, placeholder(&inst.id, fid), inst.id.clone()));
+        }
+    }
     panels.sort_by_key(|(o, _, _)| *o);
     let mut out = Vec::new();
     for (fid, title) in FIGURES {
@@ -131,5 +145,34 @@ fn panel(view: &RunView, p: &PanelOutput, id: &str) -> Panel {
         caption: p.caption.clone(),
         svg: p.svg.clone(),
         provenance: super::provenance::of(view.engine, view.outcome, id),
+    }
+}
+
+/// Whether step id `id` is a panel of paper figure `fid` (`fig3b` of `fig3`, `figS6a` of `figS6`).
+pub fn paper_panel_of(id: &str, fid: &str) -> bool {
+    id.strip_prefix(fid)
+        .is_some_and(|rest| rest.chars().all(|c| c.is_ascii_lowercase()))
+}
+
+/// The placeholder of a declared panel that has never been computed: a grey box with the
+/// command that draws it, in place of the figure.
+fn placeholder(id: &str, figure: &str) -> PanelOutput {
+    let command = format!("buckle run {id}");
+    PanelOutput {
+        id: id.to_string(),
+        figure: figure.to_string(),
+        title: id.strip_prefix("fig").unwrap_or(id).to_string(),
+        caption: format!(
+            "Not computed yet: `{command}` draws this panel (and only what it needs)."
+        ),
+        svg: format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"520\" height=\"120\" \
+             viewBox=\"0 0 520 120\"><rect x=\"1\" y=\"1\" width=\"518\" height=\"118\" \
+             fill=\"#f2f2f2\" stroke=\"#999999\" stroke-dasharray=\"6 4\"/><text x=\"260\" \
+             y=\"55\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"15\" \
+             fill=\"#555555\">not computed yet</text><text x=\"260\" y=\"82\" \
+             text-anchor=\"middle\" font-family=\"monospace\" font-size=\"14\" \
+             fill=\"#333333\">{command}</text></svg>"
+        ),
     }
 }

@@ -41,6 +41,7 @@ pub use executor::{Execution, Executor};
 pub use graph::Graph;
 pub use kind::{DynKind, Registry, StepKind, StepOutput};
 pub use plan::{PlanRow, State};
+pub use progress::{quiet, set_quiet};
 pub use record::{Outcome, RunRecord, StepRecord};
 pub use run::RunOutcome;
 pub use scheduler::Local;

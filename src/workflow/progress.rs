@@ -2,9 +2,22 @@
 
 use std::io::IsTerminal;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
+
+/// `--quiet`: no bar and no line per finished step (failures are still said).
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Set by the command line for `--quiet`, before any run starts.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::Relaxed);
+}
+
+pub fn quiet() -> bool {
+    QUIET.load(Ordering::Relaxed)
+}
 
 pub struct Progress {
     bar: Option<ProgressBar>,
@@ -13,7 +26,7 @@ pub struct Progress {
 
 impl Progress {
     pub fn new(total: usize) -> Progress {
-        let bar = (std::io::stderr().is_terminal() && total > 0).then(|| {
+        let bar = (!quiet() && std::io::stderr().is_terminal() && total > 0).then(|| {
             let b = ProgressBar::new(total as u64);
             if let Ok(style) =
                 ProgressStyle::with_template("{spinner} [{elapsed}] {bar:30} {pos}/{len} {msg}")
@@ -55,6 +68,9 @@ impl Progress {
 
     pub fn finish(&self, id: &str, wall_s: f64) {
         self.stop(id);
+        if quiet() {
+            return;
+        }
         let line = format!("ran {id} ({wall_s:.2} s)");
         match &self.bar {
             Some(b) => b.println(line),
