@@ -355,8 +355,11 @@ fn jobs_one_and_two_give_byte_identical_artifacts() {
     assert_eq!(a, b);
 }
 
-/// Child half of the kill test: runs the workflow with a stalled cache write.
+/// Child half of the kill test: runs the workflow with a stalled cache write. Not a test of
+/// its own (it asserts nothing): ignored, and run only by `sigkill_mid_write_leaves_nothing_served`
+/// in a subprocess with `--ignored`.
 #[test]
+#[ignore = "the child process of sigkill_mid_write_leaves_nothing_served"]
 fn child_run_for_kill_test() {
     let Ok(dir) = std::env::var("BUCKLE_TEST_KILL_DIR") else {
         return;
@@ -388,6 +391,7 @@ fn sigkill_mid_write_leaves_nothing_served() {
         .args([
             "--exact",
             "child_run_for_kill_test",
+            "--ignored",
             "--nocapture",
             "--test-threads=1",
         ])

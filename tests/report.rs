@@ -83,10 +83,7 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     let html_path = dir.path().join("reports/index.html");
     let html = std::fs::read_to_string(&html_path).expect("reports/index.html");
     for id in PANELS {
-        assert!(
-            html.contains(&format!("<figure id=\"{id}\"")),
-            "panel {id} missing from the report"
-        );
+        assert_drawn(&html, id);
     }
     for needle in [
         "synthetic stand-in for doi:10.17617",
@@ -145,10 +142,7 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     assert!(o.status.success(), "{}", stderr(&o));
     let after = std::fs::read_to_string(&html_path).expect("report");
     for id in PANELS {
-        assert!(
-            after.contains(&format!("<figure id=\"{id}\"")),
-            "panel {id} lost by `buckle run fig3b`"
-        );
+        assert_drawn(&after, id);
     }
     assert_eq!(
         std::fs::read(&results_path).expect("results.json"),
@@ -157,8 +151,36 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     );
 }
 
+/// Panel `id` is in `html` as a drawn figure: an SVG with text in it (axis labels, legends,
+/// the micrographs' label), not a placeholder.
+fn assert_drawn(html: &str, id: &str) {
+    let at = html
+        .find(&format!("<figure id=\"{id}\""))
+        .unwrap_or_else(|| panic!("panel {id} missing from the report"));
+    let rest = &html[at..];
+    let figure = &rest[..rest.find("</figure>").expect("figure end")];
+    assert!(
+        !figure.contains("not computed yet"),
+        "{id} is a placeholder"
+    );
+    let svg_at = figure
+        .find("<svg")
+        .unwrap_or_else(|| panic!("{id} has no SVG"));
+    let svg = &figure[svg_at..];
+    assert!(
+        svg.matches("<text").count() >= 1,
+        "{id}: an SVG without any text"
+    );
+    assert!(
+        svg.len() > 1000,
+        "{id}: a near-empty SVG ({} bytes)",
+        svg.len()
+    );
+}
+
 /// Chromium, where installed: load the report headless, fail on console messages (the report
-/// has no JavaScript, so there must be none), and require a non-empty screenshot.
+/// has no JavaScript, so there must be none); in the DOM Chromium built, every panel is a drawn
+/// SVG with text and the numbers table has its rows; the screenshot is not blank.
 fn browser_check(dir: &Path, html: &Path) {
     let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .iter()
@@ -218,6 +240,70 @@ fn browser_check(dir: &Path, html: &Path) {
         size > 0,
         "chromium wrote no screenshot (exit {:?}):\n{log}",
         o.status
+    );
+    // a blank or failed page is one or two colours; the report's first screen has many
+    let img = image::open(&shot)
+        .expect("the screenshot decodes")
+        .to_rgb8();
+    let colours: std::collections::BTreeSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 64,
+        "screenshot has {} colours",
+        colours.len()
+    );
+
+    // What Chromium parsed, not the file: every panel drawn, the numbers table filled.
+    let mut cmd = if Path::new("/usr/bin/timeout").exists() {
+        let mut c = Command::new("/usr/bin/timeout");
+        c.arg("120").arg(&chromium);
+        c
+    } else {
+        Command::new(&chromium)
+    };
+    let o = cmd
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("file://{}", html.display()))
+        .output()
+        .expect("run chromium --dump-dom");
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        dom.contains("</html>"),
+        "no DOM from chromium: {}",
+        stderr(&o)
+    );
+    for id in PANELS {
+        assert_drawn(&dom, id);
+    }
+    let numbers = &dom[dom.find("id=\"numbers\"").expect("numbers section")..];
+    let numbers = &numbers[..numbers.find("</section>").expect("section end")];
+    let filled = numbers
+        .split("<tr>")
+        .skip(1)
+        .filter(|row| {
+            row.split("<td class=\"num\">")
+                .nth(2)
+                .and_then(|c| c.split('<').next())
+                .is_some_and(|c| {
+                    c.trim()
+                        .chars()
+                        .next()
+                        .is_some_and(|d| d.is_ascii_digit() || d == '-')
+                })
+        })
+        .count();
+    assert!(
+        filled >= 20,
+        "{filled} numbers rows with a reproduced value"
     );
 }
 

@@ -48,8 +48,9 @@ pub struct DropletFit {
 /// Result of the calibration step (`calibration.*` in results.json).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PipetteCalibration {
-    /// Mean of the per-droplet slopes; `se` is their standard deviation (the paper's error
-    /// convention). With a single droplet: that droplet's slope and its least-squares SE.
+    /// Mean of the per-droplet slopes; `se` is the standard error of that mean, sd/√n (the
+    /// paper's "9.5 ± 0.3" is the sd of its calibrations, compared as such in the numbers
+    /// table). With a single droplet: that droplet's slope and its least-squares SE.
     pub pipette_k_nN_per_um: ValueSe,
     /// Second method: pooled within-droplet slope and its least-squares standard error.
     pub pooled_k_nN_per_um: ValueSe,
@@ -120,7 +121,10 @@ pub fn calibrate_pipette(rows: &[CalibrationRow]) -> Result<PipetteCalibration, 
         };
         ValueSe {
             value: quantile::mean("droplet slopes", &slopes).map_err(stats_err)?,
-            se: quantile::sample_sd("droplet slopes", &slopes).map_err(stats_err)?,
+            // the standard error of the mean, s/√n: the droplets are n independent
+            // measurements of one k (the sd itself is the spread of a single droplet)
+            se: quantile::sample_sd("droplet slopes", &slopes).map_err(stats_err)?
+                / (slopes.len() as f64).sqrt(),
         }
     };
     let groups: Vec<(&[f64], &[f64])> = columns
@@ -142,7 +146,9 @@ pub fn calibrate_pipette(rows: &[CalibrationRow]) -> Result<PipetteCalibration, 
             value: pooled.slope,
             se: pooled.slope_se,
         },
-        method: "per-droplet OLS of weight on deflection; mean ± sd over droplets".into(),
+        method:
+            "per-droplet OLS of weight on deflection; mean ± standard error (sd/√n) over droplets"
+                .into(),
         droplets,
         warnings,
     })
@@ -171,11 +177,11 @@ mod tests {
     }
 
     #[test]
-    fn exact_lines_give_mean_and_sd_of_slopes() {
+    fn exact_lines_give_mean_and_standard_error_of_slopes() {
         let c = calibrate_pipette(&rows(&[9.2, 9.5, 9.8], 0.0)).unwrap();
         assert!((c.pipette_k_nN_per_um.value - 9.5).abs() < 1e-12);
-        // sd of {9.2, 9.5, 9.8} = 0.3
-        assert!((c.pipette_k_nN_per_um.se - 0.3).abs() < 1e-12);
+        // sd of {9.2, 9.5, 9.8} = 0.3, so the standard error of their mean is 0.3/√3
+        assert!((c.pipette_k_nN_per_um.se - 0.3 / 3f64.sqrt()).abs() < 1e-12);
         // pooled slope of three exact lines with equal x-spread = mean slope
         assert!((c.pooled_k_nN_per_um.value - 9.5).abs() < 1e-12);
         assert_eq!(c.droplets.len(), 3);

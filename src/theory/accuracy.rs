@@ -206,9 +206,32 @@ mod tests {
             );
         }
         assert!(
-            rows.iter()
-                .all(|r| r.wall_time_s >= 0.0 && r.growth_rate_rel_error < 0.01)
+            rows.iter().all(|r| r.growth_rate_rel_error < 0.01),
+            "{rows:?}"
         );
+    }
+
+    /// The claim of `RunOptions::rtol`'s doc, asserted: at the defaults (n = 64, rtol = 3e-3)
+    /// against n = 256, rtol = 1e-6, for Γ = 100 and 1000, the linear growth rate is within
+    /// 4e-3 relative (0.32 % and 0.36 % measured), the final profile within 6e-3 rad (1.5e-3
+    /// and 5.2e-3) and t₉₀ within 1e-3 relative (0.9e-3): the spatial error of n = 64 and the
+    /// time-stepping error balance there.
+    #[test]
+    fn default_options_reach_their_documented_accuracy() {
+        let base = RunOptions::default();
+        let reference = RunOptions {
+            n: 256,
+            rtol: 1e-6,
+            ..base.clone()
+        };
+        for g in [100.0, 1000.0] {
+            let rows = mol_accuracy_table(g, &[base.n], &[base.rtol], &base, &reference).unwrap();
+            let r = &rows[0];
+            eprintln!("Γ = {g}: {r:?}");
+            assert!(r.growth_rate_rel_error <= 4e-3, "Γ = {g}: {r:?}");
+            assert!(r.final_profile_error <= 6e-3, "Γ = {g}: {r:?}");
+            assert!(r.t_end_rel_error <= 1e-3, "Γ = {g}: {r:?}");
+        }
     }
 
     /// Looser tolerances give larger root errors; the default reaches ≤ 1e-12.

@@ -112,7 +112,8 @@ mod tests {
         assert!((y[1] + 10f64.sin()).abs() < 1e-13, "{y:?}");
     }
 
-    /// Shooting and the hypergeometric force condition give the same Γ₁…Γ₄ to ≤ 1e-9 relative.
+    /// Shooting and the hypergeometric force condition give the same Γ₁…Γ₄ to ≤ 1e-13 relative
+    /// (3.4e-15 measured: both converge to rounding).
     #[test]
     fn shooting_agrees_with_hypergeometric_roots() {
         let series = critical_gamma_roots(4).unwrap();
@@ -123,7 +124,7 @@ mod tests {
                 b.x,
                 ((a - b.x) / a).abs()
             );
-            assert!(((a - b.x) / a).abs() < 1e-9, "{a} vs {}", b.x);
+            assert!(((a - b.x) / a).abs() < 1e-13, "{a} vs {}", b.x);
         }
     }
 

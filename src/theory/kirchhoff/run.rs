@@ -41,8 +41,10 @@ pub struct RunOptions {
     pub final_head_angle: f64,
     /// Relative local error tolerance of ROS2. Default 3e-3, chosen from the accuracy table
     /// (`accuracy::mol_accuracy_table`, Γ = 100 and 1000 against n = 256, rtol = 1e-6): there
-    /// the time-stepping error (profiles ≲ 4e-3 rad, t₉₀ ≲ 1e-3 relative, linear growth rate
-    /// 0.36%) matches the spatial error of n = 64, and tighter tolerances only cost time.
+    /// the time-stepping error (final profiles 1.5e-3 / 5.2e-3 rad, t₉₀ 0.9e-3 relative,
+    /// linear growth rate 0.32 % / 0.36 % at Γ = 100 / 1000; asserted with a margin by
+    /// `accuracy::tests::default_options_reach_their_documented_accuracy`) matches the spatial
+    /// error of n = 64, and tighter tolerances only cost time.
     pub rtol: f64,
     /// Number of stored snapshots.
     pub snapshots: usize,
