@@ -123,6 +123,19 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
         (shown - computed).abs() <= 0.5 * 10f64.powi(-decimals) + 1e-12,
         "reproduced cell {shown} against computed {computed}"
     );
+    // every drawn panel can be downloaded: its SVG beside the report, linked from it
+    for id in PANELS {
+        let file = dir.path().join(format!("reports/panels/{id}.svg"));
+        let svg = std::fs::read_to_string(&file).unwrap_or_else(|_| panic!("{id}: no download"));
+        assert!(
+            html.contains(&svg),
+            "{id}: the download is not the panel shown"
+        );
+        assert!(
+            html.contains(&format!("href=\"panels/{id}.svg\" download")),
+            "{id}: no link"
+        );
+    }
     browser_check(dir.path(), &html_path);
 
     // Nothing changed: nothing is rewritten (the report is a cached product).
@@ -132,6 +145,12 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("up to date"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&html_path).expect("report"), html);
+    // A download deleted by hand is written again, too.
+    std::fs::remove_file(dir.path().join("reports/panels/fig3b.svg")).expect("rm download");
+    let o = buckle(dir.path(), &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("up to date"), "{}", stderr(&o));
+    assert!(dir.path().join("reports/panels/fig3b.svg").exists());
     // A product edited by hand is no longer up to date: it is written again.
     std::fs::write(&html_path, "edited").expect("edit");
     let o = buckle(dir.path(), &args);

@@ -139,8 +139,20 @@ pub fn finish(
             results: &merged,
             data_dir: &project.data_dir,
         };
-        let html = report(&view)?;
-        atomic_write(&project.reports_dir.join("index.html"), html.as_bytes())?;
+        let rendered = report(&view)?;
+        for (rel, bytes) in &rendered.files {
+            let path = project.reports_dir.join(rel);
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| Error::failed(format!("{}: {e}", dir.display())))?;
+            }
+            atomic_write(&path, bytes)?;
+            files.push(path);
+        }
+        atomic_write(
+            &project.reports_dir.join("index.html"),
+            rendered.html.as_bytes(),
+        )?;
     }
     atomic_write(&results_path, text.as_bytes())?;
     products::save(cache_root, &products_key, &files)?;

@@ -76,6 +76,7 @@ fn panel(
         caption,
         svg,
         provenance: super::provenance::of(view.engine, view.outcome, step),
+        placeholder: false,
     }))
 }
 
@@ -329,6 +330,7 @@ fn p_replicates_panel(view: &RunView, r: &PReplicates) -> Result<Option<Panel>> 
         ),
         svg,
         provenance: super::provenance::of(view.engine, view.outcome, "bending_p_replicates"),
+        placeholder: false,
     }))
 }
 

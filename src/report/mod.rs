@@ -24,7 +24,8 @@ pub fn stamp(root: &std::path::Path) -> String {
     code_version::describe(Some(root))
 }
 
-pub fn render(view: &RunView) -> Result<String> {
+/// Render reports/index.html, and each drawn panel as `panels/<id>.svg` for its download link.
+pub fn render(view: &RunView) -> Result<crate::workflow::Report> {
     let dataset = crate::steps::data::dataset_of(view.engine)?;
     let source = match dataset.manifest.source.kind {
         crate::dataset::manifest::SourceKind::Synthetic => DataSource::Synthetic {
@@ -142,7 +143,17 @@ pub fn render(view: &RunView) -> Result<String> {
         run_summary,
         notes,
     };
-    render_report(&input).map_err(|e| Error::failed(format!("report: {e}")))
+    let html = render_report(&input).map_err(|e| Error::failed(format!("report: {e}")))?;
+    // ids are checked by render_report to be [A-Za-z0-9_-], so each is a plain file name
+    let files = input
+        .sections
+        .iter()
+        .flat_map(|s| &s.panels)
+        .chain(&input.accuracy)
+        .filter(|p| !p.placeholder)
+        .map(|p| (format!("panels/{}.svg", p.id), p.svg.clone().into_bytes()))
+        .collect();
+    Ok(crate::workflow::Report { html, files })
 }
 
 /// `YYYY-MM-DD` (UTC) of a Unix time.

@@ -39,6 +39,7 @@ pub fn of(engine: &Engine, outcome: &RunOutcome, id: &str) -> Provenance {
         .map(|r| format!("blake3:{}", r.key))
         .unwrap_or_else(|| "unknown".into());
     Provenance {
+        instance: id.to_string(),
         steps,
         parameter_hash: key,
         data_files: data.into_iter().collect(),

@@ -47,6 +47,7 @@ pub const FIGURES: [(&str, &str); 10] = [
 /// order. Undecodable panel artifacts are reported as notes.
 pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
     let mut panels: Vec<(usize, PanelOutput, String)> = Vec::new();
+    let mut placeholders = std::collections::BTreeSet::new();
     for (id, a) in &view.outcome.artifacts {
         if !KINDS.contains(&a.kind.as_str()) {
             continue;
@@ -81,6 +82,7 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         }
         if let Some((fid, _)) = FIGURES.iter().find(|(f, _)| paper_panel_of(&inst.id, f)) {
             panels.push((order, placeholder(&inst.id, fid), inst.id.clone()));
+            placeholders.insert(inst.id.clone());
         }
     }
     panels.sort_by_key(|(o, _, _)| *o);
@@ -89,7 +91,7 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         let list: Vec<Panel> = panels
             .iter()
             .filter(|(_, p, _)| p.figure == fid)
-            .map(|(_, p, id)| panel(view, p, id))
+            .map(|(_, p, id)| panel(view, p, id, placeholders.contains(id)))
             .collect();
         if !list.is_empty() {
             out.push(Section {
@@ -108,7 +110,7 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         let list: Vec<Panel> = panels
             .iter()
             .filter(|(_, p, _)| p.figure == fid)
-            .map(|(_, p, id)| panel(view, p, id))
+            .map(|(_, p, id)| panel(view, p, id, placeholders.contains(id)))
             .collect();
         if !list.is_empty() {
             let strain = sp
@@ -138,13 +140,14 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
 }
 
 /// A panel artifact as the report shows it, with the provenance of instance `id`.
-fn panel(view: &RunView, p: &PanelOutput, id: &str) -> Panel {
+fn panel(view: &RunView, p: &PanelOutput, id: &str, placeholder: bool) -> Panel {
     Panel {
         id: p.id.clone(),
         title: p.title.clone(),
         caption: p.caption.clone(),
         svg: p.svg.clone(),
         provenance: super::provenance::of(view.engine, view.outcome, id),
+        placeholder,
     }
 }
 

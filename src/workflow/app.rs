@@ -17,12 +17,20 @@ pub struct App {
     pub registry: fn() -> Registry,
     /// Load (and validate) what steps read besides their inputs, from the data folder.
     pub environment: fn(&Path) -> Result<Arc<dyn Any + Send + Sync>>,
-    /// Render reports/index.html from a finished run (None: no report).
-    pub report: Option<fn(&RunView) -> Result<String>>,
+    /// Render reports/index.html (and the files it links to) from a finished run (None: no
+    /// report).
+    pub report: Option<fn(&RunView) -> Result<Report>>,
     /// What the report shows of a run beyond its steps' keys (the code version with its dirty
     /// flag), given the project root: part of the products key (`workflow::products`), so a
     /// commit re-renders a report that names the commit.
     pub stamp: fn(&Path) -> String,
+}
+
+/// A rendered report: the HTML and the files beside it that it links to, as paths relative to
+/// the reports folder (`panels/fig3b.svg`) with their bytes.
+pub struct Report {
+    pub html: String,
+    pub files: Vec<(String, Vec<u8>)>,
 }
 
 /// What a report builder sees after a successful run.

@@ -32,7 +32,7 @@ pub mod spec;
 pub mod stat_cache;
 pub mod suggest;
 
-pub use app::{App, RunView};
+pub use app::{App, Report, RunView};
 pub use artifact::{Artifact, Measurements, Summary, Table};
 pub use cache::Cache;
 pub use context::StepContext;

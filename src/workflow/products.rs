@@ -56,7 +56,8 @@ pub fn key(
     h.finalize().to_hex().to_string()
 }
 
-/// Whether `files` are the products of `key`, as last written and unchanged since.
+/// Whether `files` are the products of `key`, as last written and unchanged since — they and
+/// every other file written with them (the report's panel downloads).
 pub fn up_to_date(cache_root: &Path, key: &str, files: &[PathBuf]) -> bool {
     let Ok(bytes) = std::fs::read(cache_root.join(RECORD_FILE)) else {
         return false;
@@ -65,13 +66,11 @@ pub fn up_to_date(cache_root: &Path, key: &str, files: &[PathBuf]) -> bool {
         return false;
     };
     record.key == key
-        && record.files.len() == files.len()
-        && files.iter().all(|f| {
-            record
-                .files
-                .get(f)
-                .is_some_and(|want| std::fs::read(f).is_ok_and(|b| &hash_hex(&b) == want))
-        })
+        && files.iter().all(|f| record.files.contains_key(f))
+        && record
+            .files
+            .iter()
+            .all(|(f, want)| std::fs::read(f).is_ok_and(|b| &hash_hex(&b) == want))
 }
 
 /// Record `files` as the products of `key` (after they were written).

@@ -37,6 +37,8 @@ pub struct ReportHeader {
 /// What a panel was computed from.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Provenance {
+    /// The instance that drew the panel (`fig3b`, `species_buckling_frequency/x`): its target.
+    pub instance: String,
     pub steps: Vec<String>,
     pub parameter_hash: String,
     pub data_files: Vec<String>,
@@ -51,6 +53,8 @@ pub struct Panel {
     /// A standalone SVG document from the figure toolkit.
     pub svg: String,
     pub provenance: Provenance,
+    /// A declared panel no run has computed yet (its `svg` says how to make it): no download.
+    pub placeholder: bool,
 }
 
 /// One paper figure (`fig1` … `figS6`) with its panels.

@@ -267,10 +267,12 @@ mod tests {
             caption: caption.into(),
             svg: SVG.into(),
             provenance: Provenance {
+                instance: id.to_string(),
                 steps: vec!["bending_fit/oscillatoria_lutea".into()],
                 parameter_hash: "blake3:abcd".into(),
                 data_files: vec!["data/oscillatoria_lutea/bending.csv".into()],
             },
+            placeholder: false,
         }
     }
 
