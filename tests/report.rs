@@ -197,6 +197,29 @@ fn assert_drawn(html: &str, id: &str) {
     );
 }
 
+/// Headless Chromium with the flags both checks share (no network, no sync, its own profile),
+/// under `timeout 120` where there is one.
+fn headless(chromium: &Path, profile: &Path) -> Command {
+    let mut cmd = if Path::new("/usr/bin/timeout").exists() {
+        let mut c = Command::new("/usr/bin/timeout");
+        c.arg("120").arg(chromium);
+        c
+    } else {
+        Command::new(chromium)
+    };
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ])
+    .arg(format!("--user-data-dir={}", profile.display()));
+    cmd
+}
+
 /// Chromium, where installed: load the report headless, fail on console messages (the report
 /// has no JavaScript, so there must be none); in the DOM Chromium built, every panel is a drawn
 /// SVG with text and the numbers table has its rows; the screenshot is not blank.
@@ -221,28 +244,13 @@ fn browser_check(dir: &Path, html: &Path) {
     };
     let shot = dir.join("report.png");
     let profile = dir.join("chromium-profile");
-    let mut cmd = if Path::new("/usr/bin/timeout").exists() {
-        let mut c = Command::new("/usr/bin/timeout");
-        c.arg("120").arg(&chromium);
-        c
-    } else {
-        Command::new(&chromium)
-    };
-    let o = cmd
+    let o = headless(&chromium, &profile)
         .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
             "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
             "--enable-logging=stderr",
             "--v=0",
             "--window-size=1280,4000",
         ])
-        .arg(format!("--user-data-dir={}", profile.display()))
         .arg(format!("--screenshot={}", shot.display()))
         .arg(format!("file://{}", html.display()))
         .output()
@@ -272,25 +280,8 @@ fn browser_check(dir: &Path, html: &Path) {
     );
 
     // What Chromium parsed, not the file: every panel drawn, the numbers table filled.
-    let mut cmd = if Path::new("/usr/bin/timeout").exists() {
-        let mut c = Command::new("/usr/bin/timeout");
-        c.arg("120").arg(&chromium);
-        c
-    } else {
-        Command::new(&chromium)
-    };
-    let o = cmd
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--dump-dom",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
+    let o = headless(&chromium, &profile)
+        .arg("--dump-dom")
         .arg(format!("file://{}", html.display()))
         .output()
         .expect("run chromium --dump-dom");

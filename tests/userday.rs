@@ -228,6 +228,37 @@ fn diff_names_the_parameter_and_the_changed_results() {
     );
 }
 
+/// Issue 17's own case: a bootstrap count changes no results.json key (Lc's SE is the
+/// information matrix's), so diff names what did change in the step's output.
+#[test]
+fn diff_of_a_bootstrap_count_lists_the_changed_output() {
+    let p = project();
+    let o = run(&buckle_bin(), p.path(), &["run", LOGISTIC]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &["run", LOGISTIC, "--set", "logistic.bootstrap=100"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&buckle_bin(), p.path(), &["diff"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("param   logistic.bootstrap: (unset) -> 100"),
+        "{text}"
+    );
+    assert!(
+        text.contains("output  analysis.bootstrap.replicates: 200 -> 100 (-1.0000e2, -50.000 %)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("output  analysis.bootstrap.median_um.se: "),
+        "{text}"
+    );
+}
+
 #[test]
 fn dag_draws_a_targets_closure_coloured_by_state_and_quiet_is_quiet() {
     let p = project();

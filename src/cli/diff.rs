@@ -3,7 +3,9 @@
 //! differ, and for those, every results.json key whose value changed (read from the two cache
 //! entries, while the cache still holds them). A and B are run ids from `.buckle/runs/`
 //! (or a unique prefix); by default the two newest runs. Numbers that changed carry their
-//! absolute and relative change; `--json` prints the same as one object.
+//! absolute and relative change; so do the first numbers of each step's own output that
+//! changed (bootstrap intervals, curves: what results.json does not carry); `--json` prints
+//! the same as one object.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
@@ -18,6 +20,7 @@ use super::project::Project;
 use crate::error::{Error, Result};
 use crate::workflow::Cache;
 use crate::workflow::record::{RunRecord, run_files};
+use crate::workflow::results::flatten;
 use crate::workflow::suggest::did_you_mean;
 
 fn read_run(path: &Path) -> Result<RunRecord> {
@@ -113,6 +116,29 @@ struct StepChange {
     to_key: Option<String>,
     /// `None`: an entry is no longer cached, so the results were not compared.
     results: Option<Vec<Change>>,
+    /// Numbers of the step's output record that changed (bootstrap intervals, fitted curves:
+    /// what results.json does not carry), the first [`MAX_OUTPUT_CHANGES`] of them.
+    outputs: Vec<Change>,
+    /// How many changed output numbers there are in all.
+    outputs_changed: usize,
+}
+
+/// Changed output numbers listed per step; the rest are counted.
+const MAX_OUTPUT_CHANGES: usize = 8;
+
+/// The numeric leaves of two cached records that differ, by dotted path.
+fn output_changes(cache: &Cache, x: &str, y: &str) -> (Vec<Change>, usize) {
+    let (Ok(ax), Ok(ay)) = (cache.load(x), cache.load(y)) else {
+        return (Vec::new(), 0);
+    };
+    let (fx, fy) = (flatten(&ax.record), flatten(&ay.record));
+    let changed: Vec<Change> = fx
+        .iter()
+        .filter(|(k, v)| v.is_number() && fy.get(*k).is_some_and(|w| w.is_number() && w != *v))
+        .map(|(k, v)| Change::new(k, Some(v), fy.get(k)))
+        .collect();
+    let n = changed.len();
+    (changed.into_iter().take(MAX_OUTPUT_CHANGES).collect(), n)
 }
 
 /// Everything `buckle diff` reports, as text or as `--json`.
@@ -149,6 +175,10 @@ fn compare(ra: &RunRecord, rb: &RunRecord, cache: &Cache) -> RunDiff {
         if x == y {
             continue;
         }
+        let (outputs, outputs_changed) = match (x, y) {
+            (Some(x), Some(y)) => output_changes(cache, x, y),
+            _ => (Vec::new(), 0),
+        };
         let results = match (x, y) {
             (Some(x), Some(y)) => match (cache.summary(x), cache.summary(y)) {
                 (Ok(sx), Ok(sy)) => {
@@ -170,6 +200,8 @@ fn compare(ra: &RunRecord, rb: &RunRecord, cache: &Cache) -> RunDiff {
             from_key: x.cloned(),
             to_key: y.cloned(),
             results,
+            outputs,
+            outputs_changed,
         });
     }
     RunDiff {
@@ -217,6 +249,16 @@ fn text_of(d: &RunDiff) -> String {
                             "        (results not compared: an entry is no longer cached)"
                         );
                     }
+                }
+                for c in &s.outputs {
+                    let _ = writeln!(text, "output  {}", c.line());
+                }
+                if s.outputs_changed > s.outputs.len() {
+                    let _ = writeln!(
+                        text,
+                        "        … and {} more output numbers",
+                        s.outputs_changed - s.outputs.len()
+                    );
                 }
             }
             (Some(_), None) => {

@@ -157,11 +157,24 @@ pub fn finish(
     atomic_write(&results_path, text.as_bytes())?;
     products::save(cache_root, &products_key, &files)?;
     if !crate::workflow::quiet() {
-        let written: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        // results.json and the report by name; the panel downloads beside it by number
+        let mut written: Vec<String> = files
+            .iter()
+            .take(2)
+            .map(|f| f.display().to_string())
+            .collect();
+        if files.len() > 2 {
+            let n = files.len() - 2;
+            written.push(format!(
+                "{n} panel SVG{} in {}",
+                if n == 1 { "" } else { "s" },
+                project.reports_dir.join("panels").display()
+            ));
+        }
         eprintln!(
             "buckle: {ran} ran, {cached} cached, {:.2} s; wrote {}",
             outcome.record.wall_s,
-            written.join(" and ")
+            written.join(", ")
         );
     }
     Ok(0)
