@@ -118,7 +118,6 @@ fn every_entry_file_flipped_truncated_or_deleted_is_recomputed() {
     assert!(o.status.success(), "{}", stderr(&o));
     let files = cache_files(p.path());
     assert!(files.len() >= 14 * 3, "{} entry files", files.len());
-    let mut cases = 0;
     for (n, file) in files.iter().enumerate() {
         let bytes = std::fs::read(file).expect("read");
         let damage = n % 3;
@@ -132,7 +131,6 @@ fn every_entry_file_flipped_truncated_or_deleted_is_recomputed() {
             1 => std::fs::write(file, &bytes[..bytes.len() / 2]).expect("truncate"),
             _ => std::fs::remove_file(file).expect("delete"),
         }
-        cases += 1;
         let o = run(&test_kinds_bin(), p.path(), &["run", "--jobs", "2"]);
         assert!(
             o.status.success(),
@@ -155,7 +153,6 @@ fn every_entry_file_flipped_truncated_or_deleted_is_recomputed() {
             stderr(&o)
         );
     }
-    assert!(cases >= 39);
 }
 
 #[test]

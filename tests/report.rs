@@ -335,6 +335,8 @@ fn partial_run_computes_only_the_panels_closure() {
         rest[..rest.find("</figure>").expect("figure end")].to_string()
     };
     assert!(!figure("fig3d").contains("not computed yet"));
+    // the header counts the drawn panel, not the placeholders
+    assert!(html.contains("<dt>Panels</dt><dd>1</dd>"), "panel count");
     // every other panel keeps its place, as a placeholder naming the command that draws it
     for other in PANELS.iter().filter(|p| **p != "fig3d") {
         let f = figure(other);

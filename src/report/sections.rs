@@ -87,12 +87,16 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
     }
     panels.sort_by_key(|(o, _, _)| *o);
     let mut out = Vec::new();
-    for (fid, title) in FIGURES {
-        let list: Vec<Panel> = panels
+    // the panels of figure `fid`, in workflow order
+    let of_figure = |fid: &str| -> Vec<Panel> {
+        panels
             .iter()
             .filter(|(_, p, _)| p.figure == fid)
             .map(|(_, p, id)| panel(view, p, id, placeholders.contains(id)))
-            .collect();
+            .collect()
+    };
+    for (fid, title) in FIGURES {
+        let list = of_figure(fid);
         if !list.is_empty() {
             out.push(Section {
                 id: fid.to_string(),
@@ -107,11 +111,7 @@ pub fn sections(view: &RunView, notes: &mut Vec<String>) -> Vec<Section> {
         .unwrap_or_default();
     for sp in &manifest_species {
         let fid = crate::panels::species::figure_of(&sp.id);
-        let list: Vec<Panel> = panels
-            .iter()
-            .filter(|(_, p, _)| p.figure == fid)
-            .map(|(_, p, id)| panel(view, p, id, placeholders.contains(id)))
-            .collect();
+        let list = of_figure(&fid);
         if !list.is_empty() {
             let strain = sp
                 .strain

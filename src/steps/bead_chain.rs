@@ -17,7 +17,7 @@ use crate::simulate::runs::{
     CollisionModel, PaperRuns, ThresholdSweep, paper_runs, sweep_beads, threshold_sweep,
 };
 use crate::simulate::scene::{DEFAULT_TOLERANCE, IntegratorKind};
-use crate::workflow::kind::{bounded, bounded_each};
+use crate::workflow::kind::{below, bounded, bounded_each};
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
 fn failed(e: SimulateError) -> Error {
@@ -166,13 +166,7 @@ impl StepKind for BeadChainSweep {
         p.chain.check()?;
         bounded("from_lc", p.from_lc, 0.1..=10.0)?;
         bounded("to_lc", p.to_lc, 0.1..=10.0)?;
-        if p.from_lc >= p.to_lc {
-            return Err(format!(
-                "from_lc = {} must lie below to_lc = {}",
-                p.from_lc, p.to_lc
-            ));
-        }
-        Ok(())
+        below("from_lc", p.from_lc, "to_lc", p.to_lc)
     }
 
     fn run(p: &SweepParams, ctx: &StepContext) -> Result<StepOutput<ThresholdSweep>> {

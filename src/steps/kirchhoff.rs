@@ -22,7 +22,7 @@ use crate::theory::accuracy::{
 };
 use crate::theory::kirchhoff::run::RunOptions;
 use crate::theory::sweep::{ProfileEntry, ProfileLibrary, library_gammas, profile_library};
-use crate::workflow::kind::{bounded, bounded_each};
+use crate::workflow::kind::{below, bounded, bounded_each};
 use crate::workflow::{Artifact, StepContext, StepKind, StepOutput, Table};
 
 pub struct KirchhoffSweep;
@@ -43,12 +43,12 @@ pub fn check_run_options(o: &RunOptions) -> std::result::Result<(), String> {
         o.final_head_angle,
         1e-6..=std::f64::consts::PI,
     )?;
-    if o.initial_head_angle >= o.final_head_angle {
-        return Err(format!(
-            "initial_head_angle = {} must lie below final_head_angle = {}",
-            o.initial_head_angle, o.final_head_angle
-        ));
-    }
+    below(
+        "initial_head_angle",
+        o.initial_head_angle,
+        "final_head_angle",
+        o.final_head_angle,
+    )?;
     bounded("rtol", o.rtol, 1e-12..=0.5)?;
     bounded("snapshots", o.snapshots, 2..=10_000)?;
     bounded("max_steps", o.max_steps, 1..=10_000_000)?;
@@ -254,13 +254,12 @@ impl StepKind for KirchhoffSweep {
             1.000_001..=10.0,
         )?;
         bounded("length_ratio_max", p.length_ratio_max, 1.01..=30.0)?;
-        if p.first_over_critical >= p.length_ratio_max.powi(3) {
-            return Err(format!(
-                "first_over_critical = {} must lie below length_ratio_max³ = {}",
-                p.first_over_critical,
-                p.length_ratio_max.powi(3)
-            ));
-        }
+        below(
+            "first_over_critical",
+            p.first_over_critical,
+            "length_ratio_max³",
+            p.length_ratio_max.powi(3),
+        )?;
         check_run_options(&p.options)
     }
 

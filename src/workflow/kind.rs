@@ -130,6 +130,15 @@ pub fn bounded<T: PartialOrd + std::fmt::Display>(
     }
 }
 
+/// `Err("a = x must lie below b = y")` unless `x < y`: two parameters that bound one range.
+pub fn below(a: &str, x: f64, b: &str, y: f64) -> std::result::Result<(), String> {
+    if x < y {
+        Ok(())
+    } else {
+        Err(format!("{a} = {x} must lie below {b} = {y}"))
+    }
+}
+
 /// [`bounded`] for every element of a list, whose length must be in `1..=max_len` (each element
 /// costs a run of its own: a list is a memory-heavy parameter too).
 pub fn bounded_each<T: PartialOrd + std::fmt::Display + Copy>(

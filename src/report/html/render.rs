@@ -214,7 +214,13 @@ pub fn render_report(input: &ReportInput) -> Result<String, ReportError> {
         .collect::<Result<Vec<_>, _>>()?;
     let total = input.header.elapsed_s;
     let totals = Totals {
-        panels: input.sections.iter().map(|s| s.panels.len()).sum(),
+        // drawn panels: a placeholder is a promise, not a panel
+        panels: input
+            .sections
+            .iter()
+            .flat_map(|s| &s.panels)
+            .filter(|p| !p.placeholder)
+            .count(),
         fresh: input
             .run_summary
             .iter()
