@@ -3,8 +3,12 @@
 //! explicit one over its time step (`dt = margin × bound`), the implicit one over its
 //! tolerance (design notes, "Numerics discipline").
 //!
-//! The scene is figure S6's long chain (L = 1.6 L_c) scaled to `L_c = 10σ`, where the explicit
-//! reference is cheap (≈ 10⁵ steps per `L_c/v₀`); the reference trajectory is the implicit
+//! The scene is figure S6's long chain (L = 1.6 L_c) scaled to `L_c = 8σ`, where the explicit
+//! runs are affordable (≈ 4·10⁵ steps per `L_c/v₀` at the stability bound), for three transits
+//! `L_c/v₀` — the collision, the buckle and the return to ≈ 176° are over by then, so a fourth
+//! transit only added explicit steps to a flat tail. Explicit margins 1, 0.7 and 0.5 (the
+//! default) span the first-order error ∝ dt at a third of the cost of going down to 0.25, which
+//! was the cold run's longest step (issue 16). The reference trajectory is the implicit
 //! integrator at a tolerance 100× below the tightest studied one, and the explicit run at the
 //! smallest dt is reported against it as the independent check (two methods, one answer).
 //! The error of a row is `max_t |angle(t) − angle_ref(t)|` over all samples, in degrees.
@@ -68,10 +72,10 @@ pub struct AccuracyConfig {
 impl Default for AccuracyConfig {
     fn default() -> Self {
         Self {
-            lc_sigma: 10.0,
+            lc_sigma: 8.0,
             length_lc: 1.6,
-            duration_lc_transits: 4.0,
-            stability_margins: vec![1.0, 0.5, 0.25],
+            duration_lc_transits: 3.0,
+            stability_margins: vec![1.0, 0.7, 0.5],
             tolerances: vec![1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5],
         }
     }
