@@ -2,7 +2,10 @@
 //! frame for fitting — arclength positions of its points along the measured polyline and the
 //! trapezoid weights that turn a sum over points into the integral along the contour.
 
+use std::sync::OnceLock;
+
 use super::ProfileFitError;
+use super::model::{sample_contour, sample_with, stencil};
 use crate::dataset::schema::ContourRow;
 
 /// One frame of one event: points from head (index 0) to tail, in µm.
@@ -102,6 +105,23 @@ pub(crate) struct PreparedFrame {
     pub contour_um: f64,
     /// The frame shows only part of the filament: `s` is absolute arclength over L.
     pub partial: bool,
+    /// `model::stencil` of `s` for the vertex count of the first contour sampled.
+    stencil: OnceLock<(usize, Vec<(usize, usize, f64)>)>,
+}
+
+impl PreparedFrame {
+    /// The model contour `vertices` (units of L) at this frame's points, scaled by `length`;
+    /// identical to `model::sample_contour`, with the stencil computed once per frame.
+    pub(crate) fn sample(&self, vertices: &[[f64; 2]], length: f64, out: &mut Vec<[f64; 2]>) {
+        let (count, stencil) = self
+            .stencil
+            .get_or_init(|| (vertices.len(), stencil(&self.s, vertices.len())));
+        if *count == vertices.len() {
+            sample_with(vertices, stencil, length, out);
+        } else {
+            sample_contour(vertices, &self.s, length, out);
+        }
+    }
 }
 
 /// Arclength positions come from the cumulative chord length of the measured polyline,
@@ -158,6 +178,7 @@ pub(crate) fn prepare_frame(
         w,
         contour_um: acc,
         partial: partial_of.is_some(),
+        stencil: OnceLock::new(),
     })
 }
 

@@ -7,7 +7,7 @@
 use super::ProfileFitError;
 use super::contour::PreparedFrame;
 use super::minimise::nelder_mead;
-use super::model::{ProfileModel, penalty, sample_contour};
+use super::model::{ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
 use crate::stats::quantile::quantile_sorted;
 
@@ -40,7 +40,7 @@ pub(crate) fn add_frame_moments(
     buf: &mut Vec<[f64; 2]>,
 ) -> Result<(), ProfileFitError> {
     let vertices = model.contour(ln_gamma, u)?;
-    sample_contour(&vertices, &frame.s, length_um, buf);
+    frame.sample(&vertices, length_um, buf);
     for ((p, q), w) in frame.points.iter().zip(buf.iter()).zip(&frame.w) {
         moments.add(weight * w, *p, *q);
     }
@@ -55,8 +55,8 @@ pub(crate) fn grid_search(
 ) -> [(f64, f64, f64); 2] {
     let mut best = [(0.0, 0.0, f64::INFINITY); 2];
     let mut buf = Vec::with_capacity(frame.s.len());
-    for (lg, u, vertices) in model.nodes() {
-        sample_contour(&vertices, &frame.s, length_um, &mut buf);
+    for &(lg, u, ref vertices) in model.nodes() {
+        frame.sample(vertices, length_um, &mut buf);
         let mut m = Moments::default();
         for ((p, q), w) in frame.points.iter().zip(&buf).zip(&frame.w) {
             m.add(*w, *p, *q);
@@ -144,7 +144,7 @@ pub(crate) fn point_distances(
 ) -> Result<Vec<f64>, ProfileFitError> {
     let vertices = model.contour(ln_gamma, u)?;
     let mut buf = Vec::new();
-    sample_contour(&vertices, &frame.s, length_um, &mut buf);
+    frame.sample(&vertices, length_um, &mut buf);
     Ok(frame
         .points
         .iter()

@@ -29,6 +29,9 @@ pub struct ProfileModel {
     ln_t90: Vec<f64>,
     /// Half-resolution models for the interpolation-error estimate; empty below 3 entries.
     coarse: Vec<ProfileModel>,
+    /// (ln Γ_i, u_k, contour) of every library snapshot, computed once: the grid search of
+    /// every frame visits all of them.
+    nodes: Vec<(f64, f64, Vec<[f64; 2]>)>,
 }
 
 impl ProfileModel {
@@ -109,6 +112,18 @@ impl ProfileModel {
                 coarse.push(ProfileModel::build(&sub, false)?);
             }
         }
+        let nodes = library
+            .entries
+            .iter()
+            .zip(&ln_gamma)
+            .flat_map(|(e, &lg)| {
+                let t90 = e.times[e.times.len() - 1];
+                e.times
+                    .iter()
+                    .zip(&e.profiles)
+                    .map(move |(t, p)| (lg, t / t90, contour_xy(p)))
+            })
+            .collect();
         Ok(ProfileModel {
             library,
             ln_gamma,
@@ -116,6 +131,7 @@ impl ProfileModel {
             critical_gamma,
             ln_t90,
             coarse,
+            nodes,
         })
     }
 
@@ -209,18 +225,8 @@ impl ProfileModel {
     }
 
     /// The library nodes (ln Γ_i, u_k, contour) used by the per-frame grid search.
-    pub(crate) fn nodes(&self) -> impl Iterator<Item = (f64, f64, Vec<[f64; 2]>)> + '_ {
-        self.library
-            .entries
-            .iter()
-            .enumerate()
-            .flat_map(move |(i, e)| {
-                let t90 = e.times[e.times.len() - 1];
-                e.times
-                    .iter()
-                    .zip(&e.profiles)
-                    .map(move |(t, p)| (self.ln_gamma[i], t / t90, contour_xy(p)))
-            })
+    pub(crate) fn nodes(&self) -> &[(f64, f64, Vec<[f64; 2]>)] {
+        &self.nodes
     }
 
     /// Spacing of the library in ln Γ around `ln_gamma` and in u (for initial simplices).
@@ -262,20 +268,40 @@ pub(crate) fn sample_contour(
     length: f64,
     out: &mut Vec<[f64; 2]>,
 ) {
+    sample_with(vertices, &stencil(s, vertices.len()), length, out);
+}
+
+/// Where each s falls on a polyline of `vertices` points: (segment start, end, fraction).
+/// It depends on s and the vertex count only, so a frame computes it once for all the
+/// contours a fit compares it with (`PreparedFrame::sample`).
+pub(crate) fn stencil(s: &[f64], vertices: usize) -> Vec<(usize, usize, f64)> {
+    let n = vertices.saturating_sub(1).max(1);
+    s.iter()
+        .map(|&sj| {
+            let x = sj.clamp(0.0, 1.0) * n as f64;
+            // x ≥ 0 (or NaN, which casts to 0 as floor(NaN) would): the cast truncates exactly
+            // as floor does, without the libm call.
+            let k = (x as usize).min(n - 1).min(vertices.saturating_sub(2));
+            (k, (k + 1).min(vertices.saturating_sub(1)), x - k as f64)
+        })
+        .collect()
+}
+
+/// The polyline at the points of `stencil`, scaled by `length`.
+pub(crate) fn sample_with(
+    vertices: &[[f64; 2]],
+    stencil: &[(usize, usize, f64)],
+    length: f64,
+    out: &mut Vec<[f64; 2]>,
+) {
     out.clear();
-    let n = vertices.len().saturating_sub(1).max(1);
-    for &sj in s {
-        let x = sj.clamp(0.0, 1.0) * n as f64;
-        let k = (x.floor() as usize)
-            .min(n - 1)
-            .min(vertices.len().saturating_sub(2));
-        let r = x - k as f64;
-        let (a, b) = (vertices[k], vertices[(k + 1).min(vertices.len() - 1)]);
-        out.push([
+    out.extend(stencil.iter().map(|&(k, kb, r)| {
+        let (a, b) = (vertices[k], vertices[kb]);
+        [
             length * (a[0] + r * (b[0] - a[0])),
             length * (a[1] + r * (b[1] - a[1])),
-        ]);
-    }
+        ]
+    }));
 }
 
 /// Quadratic penalty for leaving the box, scaled to the cost so it dominates any gain from
