@@ -38,9 +38,12 @@ pub struct AccuracySetup {
 }
 
 impl Default for AccuracySetup {
+    /// Eight events: each of the six library/bootstrap cases refits every event 23 times
+    /// (fit, 20 bootstrap replicates, two coarse libraries), so the study's cost is linear in
+    /// them; twelve made it the cold run's third-longest step for medians that moved little.
     fn default() -> Self {
         AccuracySetup {
-            n_events: 12,
+            n_events: 8,
             seed: 1,
             gamma_ratio_range: [1.5, 15.0],
             length_um_range: [100.0, 300.0],
