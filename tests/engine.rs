@@ -466,3 +466,79 @@ fn a_second_run_waits_for_the_cache_lock() {
     drop(held);
     assert_eq!(worker.join().expect("join").expect("run"), 0);
 }
+
+/// Appends its instance id to the file `log` when it runs (the order steps start in).
+struct Stamp;
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StampParams {
+    log: String,
+}
+impl StepKind for Stamp {
+    type Params = StampParams;
+    type Output = f64;
+    const NAME: &'static str = "stamp";
+    const VERSION: u32 = 1;
+    fn run(p: &StampParams, ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&p.log)
+            .map_err(|e| buckle::Error::failed(e.to_string()))?;
+        writeln!(f, "{}", ctx.instance).map_err(|e| buckle::Error::failed(e.to_string()))?;
+        Ok(StepOutput::new(0.0))
+    }
+}
+
+/// Critical-path order: on one job, a three-step chain declared after an independent step
+/// starts first on a first run (paths counted in steps), and the independent step starts
+/// first once the history says it takes longer than the whole chain.
+#[test]
+fn the_longest_remaining_path_starts_first() {
+    let p = Project::new("");
+    let log = p.path().join("order.log");
+    let stamp = format!("kind: stamp\n    params: {{log: {}}}", log.display());
+    let workflow = format!(
+        "seed: 1\nsteps:\n  - id: solo\n    {stamp}\n  - id: c1\n    {stamp}\n  \
+         - id: c2\n    needs: [c1]\n    {stamp}\n  - id: c3\n    needs: [c2]\n    {stamp}\n"
+    );
+    let mut r = Registry::default();
+    r.register::<Stamp>();
+    let engine = |cache: &str, history: Option<PathBuf>| {
+        let spec = Spec::parse("workflow.yaml", &workflow, &r).expect("parse");
+        let mut e = Engine::new(
+            r.clone(),
+            spec,
+            &[],
+            p.path().join(cache),
+            p.path().join("data"),
+            Arc::new(()),
+        )
+        .expect("engine");
+        e.history = history;
+        e
+    };
+    let order = || -> Vec<String> {
+        let text = std::fs::read_to_string(&log).expect("log");
+        std::fs::remove_file(&log).expect("clear log");
+        text.lines().map(str::to_string).collect()
+    };
+    let runs = p.path().join("runs");
+    std::fs::create_dir_all(&runs).expect("mkdir");
+    let first = engine("cache1", Some(runs.clone()))
+        .run(&[], 1)
+        .expect("run");
+    assert!(first.errors.is_empty(), "{:?}", first.errors);
+    assert_eq!(order(), ["c1", "c2", "solo", "c3"]);
+
+    let mut record = first.record.clone();
+    for s in &mut record.steps {
+        s.wall_s = if s.id == "solo" { 10.0 } else { 1.0 };
+    }
+    let json = serde_json::to_vec(&record).expect("record");
+    std::fs::write(runs.join("20260101T000000Z-1.json"), json).expect("write record");
+    let second = engine("cache2", Some(runs)).run(&[], 1).expect("run");
+    assert!(second.errors.is_empty());
+    assert_eq!(order(), ["solo", "c1", "c2", "c3"]);
+}

@@ -104,6 +104,7 @@ impl Project {
             loader,
         )?
         .holding(lock);
+        engine.history = Some(self.runs_dir());
         for s in &common.sets {
             engine.set_param(s)?;
         }

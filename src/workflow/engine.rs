@@ -77,6 +77,9 @@ pub struct Engine {
     /// The cache lock, when the caller took it before binding (so the data were read under
     /// it); otherwise each run takes it for itself.
     lock: Option<CacheLock>,
+    /// Where earlier run records are (`.buckle/runs`): the local scheduler reads the steps'
+    /// last wall times from them to start the longest remaining path first.
+    pub history: Option<PathBuf>,
 }
 
 impl Engine {
@@ -113,6 +116,7 @@ impl Engine {
             cache,
             data_dir,
             env: OnceLock::new(),
+            history: None,
             loader,
             forced: BTreeSet::new(),
             overrides: BTreeMap::new(),

@@ -101,6 +101,27 @@ pub fn run_files(dir: &Path) -> Vec<PathBuf> {
     runs
 }
 
+/// Each instance's most recent measured wall time (seconds) over the newest `max_files` run
+/// records of `dir` — how long a step took when it last ran, for the scheduler's critical-path
+/// order (`scheduler`). Unreadable records are skipped: this is a hint, never an input.
+pub fn recent_durations(dir: &Path, max_files: usize) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    for path in run_files(dir).iter().rev().take(max_files) {
+        let Some(record) = std::fs::read(path)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
+        else {
+            continue;
+        };
+        for s in record.steps {
+            if s.outcome == Outcome::Ran && s.wall_s.is_finite() && s.wall_s > 0.0 {
+                out.entry(s.id).or_insert(s.wall_s);
+            }
+        }
+    }
+    out
+}
+
 /// A run id from a Unix time and the process id; ids sort chronologically.
 pub fn run_id(unix_s: u64, pid: u32) -> String {
     let days = (unix_s / 86_400) as i64;

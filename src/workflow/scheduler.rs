@@ -4,6 +4,14 @@
 //! on a thread of its own with a rayon pool of its own, so one step's parallel work never runs
 //! inside another's wall time. A failed step marks its descendants skipped; independent
 //! branches run to the end.
+//!
+//! Of the ready steps, the one heading the longest remaining path starts first (critical-path
+//! list scheduling, as Ninja 1.12 orders its edges from `.ninja_log`): a step's weight is its
+//! wall time when it last ran (`record::recent_durations`), the median of those for a step
+//! never timed, 1 for every step on a first run (then the path counts steps). Declaration
+//! order alone started the short, heavy accuracy studies before the long frames → midlines →
+//! profile fits chain and left one core idle at the end of a cold run (issue 16). The order
+//! changes when steps run, never what they compute.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -77,9 +85,18 @@ pub fn execute(
         started: BTreeSet::new(),
         blocked: BTreeSet::new(),
         progress: Progress::new(to_run.len()),
+        priority: BTreeMap::new(),
     };
     if to_run.is_empty() {
         return run.exec;
+    }
+    if to_run.len() > run.jobs {
+        let durations = engine
+            .history
+            .as_deref()
+            .map(|dir| super::record::recent_durations(dir, HISTORY_RUNS))
+            .unwrap_or_default();
+        run.priority = critical_path(engine, to_run, &durations);
     }
     // the environment (the dataset) is loaded only now that something is to be computed
     let env = match engine.env() {
@@ -135,6 +152,73 @@ struct Coordinator<'a> {
     started: BTreeSet<usize>,
     blocked: BTreeSet<usize>,
     progress: Progress,
+    /// Length of the longest path from each instance through what is to run (module doc).
+    priority: BTreeMap<usize, f64>,
+}
+
+/// Run records read for the steps' last wall times.
+const HISTORY_RUNS: usize = 20;
+
+/// For each instance of `to_run`: its weight plus the longest weighted path through the
+/// instances of `to_run` that need it, directly or not (module doc). Iterative over a
+/// topological order, so a 10⁵-step chain needs no deep recursion.
+fn critical_path(
+    engine: &Engine,
+    to_run: &BTreeSet<usize>,
+    durations: &BTreeMap<String, f64>,
+) -> BTreeMap<usize, f64> {
+    let instances = &engine.graph.instances;
+    let fallback = if durations.is_empty() {
+        1.0
+    } else {
+        let mut known: Vec<f64> = durations.values().copied().collect();
+        known.sort_by(f64::total_cmp);
+        known[known.len() / 2]
+    };
+    let weight = |i: usize| durations.get(&instances[i].id).copied().unwrap_or(fallback);
+    let mut dependents: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    let mut pending: BTreeMap<usize, usize> = BTreeMap::new();
+    for &i in to_run {
+        let needs: Vec<usize> = instances[i]
+            .needs
+            .iter()
+            .copied()
+            .filter(|n| to_run.contains(n))
+            .collect();
+        pending.insert(i, needs.len());
+        for n in needs {
+            dependents.entry(n).or_default().push(i);
+        }
+    }
+    // Kahn's order from the sources; a path's length is settled once all dependents are.
+    let mut order = Vec::with_capacity(to_run.len());
+    let mut queue: Vec<usize> = pending
+        .iter()
+        .filter(|&(_, &k)| k == 0)
+        .map(|(&i, _)| i)
+        .collect();
+    while let Some(i) = queue.pop() {
+        order.push(i);
+        for &d in dependents.get(&i).map(Vec::as_slice).unwrap_or(&[]) {
+            if let Some(k) = pending.get_mut(&d) {
+                *k -= 1;
+                if *k == 0 {
+                    queue.push(d);
+                }
+            }
+        }
+    }
+    let mut length = BTreeMap::new();
+    for &i in order.iter().rev() {
+        let tail = dependents
+            .get(&i)
+            .into_iter()
+            .flatten()
+            .filter_map(|d| length.get(d).copied())
+            .fold(0.0, f64::max);
+        length.insert(i, weight(i) + tail);
+    }
+    length
 }
 
 /// One step instance, ready to compute on a worker: everything it needs is owned.
@@ -215,8 +299,10 @@ impl Job {
 
 impl Coordinator<'_> {
     /// Instances not yet started or blocked whose inputs are all available.
+    /// Longest remaining path first (module doc), then declaration order.
     fn ready(&self) -> Vec<usize> {
-        self.to_run
+        let mut ready: Vec<usize> = self
+            .to_run
             .iter()
             .copied()
             .filter(|i| !self.started.contains(i) && !self.blocked.contains(i))
@@ -226,7 +312,10 @@ impl Coordinator<'_> {
                     .iter()
                     .all(|n| self.exec.artifacts.contains_key(n))
             })
-            .collect()
+            .collect();
+        let length = |i: &usize| self.priority.get(i).copied().unwrap_or(0.0);
+        ready.sort_by(|a, b| length(b).total_cmp(&length(a)).then(a.cmp(b)));
+        ready
     }
 
     /// The job of instance `i`: its kind, params, context (seed, declared reads, inputs).
