@@ -8,6 +8,7 @@
 //! entries/<key>/MANIFEST.json     BLAKE3 of every file above; written last
 //! state/<instance>.json           key parts of the instance's latest entry (for `plan`)
 //! measurements/<key>.json         what computing the entry measured (timings), and in which run
+//! verified/<key>.json             stat of the entry's files when they last hashed right
 //! tmp/                            entries being written
 //! LOCK                            held by the running `buckle`
 //! ```
@@ -15,6 +16,13 @@
 //! `entries/` — a rename is atomic, so a reader sees a whole entry or none, and a killed run
 //! leaves only a `tmp/` directory, which the next run removes. Every load verifies the
 //! checksums; a mismatch is reported and the entry discarded, never served.
+//!
+//! A run that only needs to know an entry is sound (`check`) re-hashes its files only when
+//! their stat (size, modification time, inode) differs from what `verified/<key>.json`
+//! recorded when they last hashed right, or when they were modified within a second of that
+//! hashing — git's index and its "racily clean" rule (`stat_cache`). A byte flipped in place
+//! changes the modification time, so it is still found; a no-op run no longer reads every
+//! table it does not use. `load` always hashes what it reads.
 
 use std::collections::BTreeMap;
 use std::fs::{self, File};
@@ -39,6 +47,46 @@ struct Manifest {
     key: String,
     instance: String,
     files: BTreeMap<String, String>,
+}
+
+/// A file's stat when it last hashed right (`Cache::check`).
+#[derive(Serialize, Deserialize, PartialEq, Debug)]
+struct FileStat {
+    size: u64,
+    mtime_ns: u128,
+    inode: u64,
+    hashed_ns: u128,
+}
+
+/// Within this of being hashed, a modification time proves nothing (as `stat_cache`).
+const RACY_NS: u128 = 1_000_000_000;
+
+fn now_ns() -> u128 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos())
+}
+
+impl FileStat {
+    fn of(m: &fs::Metadata, hashed_ns: u128) -> Option<FileStat> {
+        let mtime_ns = m
+            .modified()
+            .ok()?
+            .duration_since(std::time::UNIX_EPOCH)
+            .ok()?
+            .as_nanos();
+        Some(FileStat {
+            size: m.len(),
+            mtime_ns,
+            inode: super::stat_cache::inode(m),
+            hashed_ns,
+        })
+    }
+
+    /// Modified within `RACY_NS` of the hashing: an edit in the same tick would look clean.
+    fn racy(&self) -> bool {
+        self.mtime_ns + RACY_NS >= self.hashed_ns
+    }
 }
 
 /// Why a cache entry could not be served.
@@ -224,6 +272,13 @@ impl Cache {
     /// decoded) and return its summary: what a run needs of an entry it does not compute from.
     pub fn check(&self, key: &str) -> std::result::Result<Summary, LoadError> {
         let manifest = self.manifest(key)?;
+        let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
+        let summary = serde_json::from_slice(&bytes)
+            .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))?;
+        if self.known_sound(key, &manifest) {
+            return Ok(summary);
+        }
+        let hashed_ns = now_ns();
         for (name, want) in manifest
             .files
             .iter()
@@ -239,9 +294,8 @@ impl Cache {
                 return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
             }
         }
-        let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
-        serde_json::from_slice(&bytes)
-            .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))
+        self.remember_sound(key, &manifest, hashed_ns);
+        Ok(summary)
     }
 
     /// Load and verify a whole entry.
@@ -272,6 +326,60 @@ impl Cache {
         })
     }
 
+    fn verified_path(&self, key: &str) -> PathBuf {
+        self.root.join("verified").join(format!("{key}.json"))
+    }
+
+    /// Whether every file of `manifest` (but the summary) is as it was when it last hashed to
+    /// its checksum (module doc); false when unknown.
+    fn known_sound(&self, key: &str, manifest: &Manifest) -> bool {
+        let Some(seen) = fs::read(self.verified_path(key))
+            .ok()
+            .and_then(|b| serde_json::from_slice::<BTreeMap<String, FileStat>>(&b).ok())
+        else {
+            return false;
+        };
+        manifest
+            .files
+            .keys()
+            .filter(|n| n.as_str() != SUMMARY_FILE)
+            .all(|name| {
+                seen.get(name).is_some_and(|was| {
+                    fs::metadata(self.entry_dir(key).join(name))
+                        .ok()
+                        .and_then(|m| FileStat::of(&m, was.hashed_ns))
+                        .is_some_and(|now| now == *was && !was.racy())
+                })
+            })
+    }
+
+    /// Record the stat of entry `key`'s files as hashed at `hashed_ns`. Not synced: a lost
+    /// record costs one re-hash.
+    fn remember_sound(&self, key: &str, manifest: &Manifest, hashed_ns: u128) {
+        let seen: Option<BTreeMap<String, FileStat>> = manifest
+            .files
+            .keys()
+            .filter(|n| n.as_str() != SUMMARY_FILE)
+            .map(|name| {
+                let m = fs::metadata(self.entry_dir(key).join(name)).ok()?;
+                Some((name.clone(), FileStat::of(&m, hashed_ns)?))
+            })
+            .collect();
+        let (Some(seen), Ok(dir)) = (
+            seen,
+            fs::create_dir_all(self.root.join("verified")).map(|_| self.root.join("verified")),
+        ) else {
+            return;
+        };
+        if let (Ok(bytes), Ok(mut tmp)) = (
+            serde_json::to_vec(&seen),
+            tempfile::NamedTempFile::new_in(&dir),
+        ) && tmp.write_all(&bytes).is_ok()
+        {
+            let _ = tmp.persist(self.verified_path(key));
+        }
+    }
+
     fn measurements_path(&self, key: &str) -> PathBuf {
         self.root.join("measurements").join(format!("{key}.json"))
     }
@@ -286,6 +394,7 @@ impl Cache {
     /// Move a bad entry out of the way so it is never served again.
     pub fn discard(&self, key: &str) {
         let _ = fs::remove_dir_all(self.entry_dir(key));
+        let _ = fs::remove_file(self.verified_path(key));
     }
 
     /// Store an artifact under `key`, atomically.
@@ -398,9 +507,10 @@ impl Cache {
         if dir.exists() {
             fs::remove_dir_all(&dir)?;
         }
-        let m = self.measurements_path(key);
-        if m.exists() {
-            fs::remove_file(m)?;
+        for f in [self.measurements_path(key), self.verified_path(key)] {
+            if f.exists() {
+                fs::remove_file(f)?;
+            }
         }
         Ok(())
     }
@@ -435,4 +545,72 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
     tmp.persist(path).map_err(|e| e.error)?;
     sync_dir(dir);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, SystemTime};
+
+    fn entry(cache: &Cache) -> (String, PathBuf) {
+        let key = "k".repeat(64);
+        let artifact = Artifact {
+            kind: "demo".into(),
+            record: serde_json::json!({"x": [1.0, 2.0, 3.0]}),
+            results: BTreeMap::new(),
+            tables: BTreeMap::new(),
+            notes: Vec::new(),
+            measurements: None,
+        };
+        cache.store(&key, "demo", &artifact).expect("store");
+        let record = cache.entry_dir(&key).join(RECORD_FILE);
+        // written long ago: not racily clean once hashed
+        let old = SystemTime::now() - Duration::from_secs(3600);
+        File::options()
+            .write(true)
+            .open(&record)
+            .and_then(|f| f.set_modified(old))
+            .expect("age the file");
+        (key, record)
+    }
+
+    /// `check` trusts an unchanged stat after one good hash (proof: a same-size edit with the
+    /// old modification time restored passes `check`), `load` still hashes and refuses it,
+    /// and an in-place edit that moves the modification time is found by `check` too.
+    #[test]
+    fn check_rehashes_only_what_changed_stat() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("cache");
+        let (key, record) = entry(&cache);
+        assert!(cache.check(&key).is_ok(), "first check hashes");
+        assert!(cache.verified_path(&key).is_file());
+        let meta = fs::metadata(&record).expect("stat");
+        let mut bytes = fs::read(&record).expect("read");
+        let at = bytes.iter().position(|&b| b == b'1').expect("a digit");
+        bytes[at] = b'7';
+        File::options()
+            .write(true)
+            .open(&record)
+            .and_then(|mut f| f.write_all(&bytes))
+            .expect("edit in place");
+        File::options()
+            .write(true)
+            .open(&record)
+            .and_then(|f| f.set_modified(meta.modified().expect("mtime")))
+            .expect("restore mtime");
+        assert!(cache.check(&key).is_ok(), "same stat: trusted, not re-read");
+        assert!(
+            matches!(cache.load(&key), Err(LoadError::Corrupt(_))),
+            "load hashes what it decodes"
+        );
+        File::options()
+            .write(true)
+            .open(&record)
+            .and_then(|f| f.set_modified(SystemTime::now() - Duration::from_secs(60)))
+            .expect("touch");
+        assert!(
+            matches!(cache.check(&key), Err(LoadError::Corrupt(_))),
+            "a new modification time is re-hashed"
+        );
+    }
 }

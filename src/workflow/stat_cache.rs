@@ -37,11 +37,11 @@ fn ns(t: SystemTime) -> u128 {
 }
 
 #[cfg(unix)]
-fn inode(m: &std::fs::Metadata) -> u64 {
+pub(super) fn inode(m: &std::fs::Metadata) -> u64 {
     std::os::unix::fs::MetadataExt::ino(m)
 }
 #[cfg(not(unix))]
-fn inode(_: &std::fs::Metadata) -> u64 {
+pub(super) fn inode(_: &std::fs::Metadata) -> u64 {
     0
 }
 
