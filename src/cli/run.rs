@@ -112,14 +112,24 @@ pub fn finish(
         files.push(project.reports_dir.join("index.html"));
     }
     let cache_root = engine.cache.root();
-    let products_key = products::key(&outcome, &engine.overrides, &(app.stamp)(&project.root));
-    // a step that ran (even with an unchanged key, `--force`) has new timings to report
-    if ran == 0 && products::up_to_date(cache_root, &products_key, &files) {
+    let products_key = products::key(
+        &outcome,
+        &engine.cache,
+        &engine.overrides,
+        &(app.stamp)(&project.root),
+    );
+    // also after `--force`: the entries keep their keys and content (`workflow::products`)
+    if products::up_to_date(cache_root, &products_key, &files) {
         if crate::workflow::quiet() {
             return Ok(0);
         }
+        let why = if ran > 0 {
+            " (the entries they show are unchanged)"
+        } else {
+            ""
+        };
         eprintln!(
-            "buckle: {ran} ran, {cached} cached, {:.2} s; {} and the report are up to date",
+            "buckle: {ran} ran, {cached} cached, {:.2} s; {} and the report are up to date{why}",
             outcome.record.wall_s,
             results_path.display()
         );

@@ -1,24 +1,33 @@
 //! The run's products (`results.json`, the HTML report), treated as cached outputs: their key
 //! is a BLAKE3 over every instance key of the run's closure (each already covering code, data,
-//! params and seed), the `--set` overrides, the source fingerprint and toolchain, and the
-//! app's stamp (what the report shows beyond the keys: the git commit and dirty flag). A run
-//! whose products key matches the last one written, with the files on disk still as written,
+//! params and seed), the run id of each entry's measurements (timings an accuracy table
+//! shows), the `--set` overrides, the source fingerprint and toolchain, and the app's stamp
+//! (what the report shows beyond the keys: the git commit and dirty flag). A run whose
+//! products key matches the last one written, with the files on disk still as written,
 //! rewrites nothing: it neither decodes the cached entries nor renders the report (as `make`
-//! leaves an up-to-date target alone). The record lives in the cache folder
-//! (`products.json`), so a private cache (`verify`) always writes its products.
+//! leaves an up-to-date target alone). That holds when a step was forced too: an entry is
+//! never replaced under its key (`Cache::store`), so the products show what they showed, and
+//! their run summary stays that of the run that rendered them; a forced step that measures
+//! (an accuracy table) has new measurements, hence a new products key. The record lives in
+//! the cache folder (`products.json`), so a private cache (`verify`) always writes its
+//! products. Whether the files are still as written is decided from their stat where it is
+//! unchanged (`StatCache`, `products-stat.json`), as git's index does, re-hashed otherwise.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::cache::atomic_write;
+use super::cache::{Cache, atomic_write};
 use super::code;
 use super::key::hash_hex;
 use super::run::RunOutcome;
+use super::stat_cache::StatCache;
 use crate::error::{Error, Result};
 
 const RECORD_FILE: &str = "products.json";
+/// Stat and hash of each product file when last checked (`StatCache`).
+const STAT_FILE: &str = "products-stat.json";
 
 #[derive(Serialize, Deserialize, PartialEq, Debug)]
 struct Record {
@@ -30,6 +39,7 @@ struct Record {
 /// The products key of `outcome` (module doc).
 pub fn key(
     outcome: &RunOutcome,
+    cache: &Cache,
     overrides: &BTreeMap<String, serde_json::Value>,
     stamp: &str,
 ) -> String {
@@ -41,7 +51,11 @@ pub fn key(
         .collect();
     rows.sort_unstable();
     for (id, key) in rows {
-        h.update(format!("{id}\0{key}\n").as_bytes());
+        let measured = cache
+            .measurements(key)
+            .map(|m| m.run_id)
+            .unwrap_or_default();
+        h.update(format!("{id}\0{key}\0{measured}\n").as_bytes());
     }
     let overrides = serde_json::to_string(overrides).unwrap_or_default();
     for part in [
@@ -65,12 +79,16 @@ pub fn up_to_date(cache_root: &Path, key: &str, files: &[PathBuf]) -> bool {
     let Ok(record) = serde_json::from_slice::<Record>(&bytes) else {
         return false;
     };
-    record.key == key
-        && files.iter().all(|f| record.files.contains_key(f))
-        && record
-            .files
-            .iter()
-            .all(|(f, want)| std::fs::read(f).is_ok_and(|b| &hash_hex(&b) == want))
+    if record.key != key || !files.iter().all(|f| record.files.contains_key(f)) {
+        return false;
+    }
+    let mut stat = StatCache::open(cache_root.join(STAT_FILE));
+    let same = record
+        .files
+        .iter()
+        .all(|(f, want)| stat.hash(f).is_ok_and(|h| h.as_ref() == Some(want)));
+    stat.save();
+    same
 }
 
 /// Record `files` as the products of `key` (after they were written).
