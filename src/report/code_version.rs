@@ -36,10 +36,20 @@ fn git_state(root: &Path) -> Option<(String, bool)> {
             .filter(|o| o.status.success())
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
-    let commit = git(&["rev-parse", "--short=12", "HEAD"])?;
-    let dirty =
-        git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
-    Some((commit, dirty))
+    // One process for both (every run's products key includes them): porcelain v2 names the
+    // commit in its `# branch.oid` header, and every other line is a changed tracked file.
+    let status = git(&[
+        "status",
+        "--porcelain=v2",
+        "--branch",
+        "--untracked-files=no",
+    ])?;
+    let commit = status
+        .lines()
+        .find_map(|l| l.strip_prefix("# branch.oid "))
+        .filter(|oid| oid.len() >= 12 && oid.bytes().all(|b| b.is_ascii_hexdigit()))?;
+    let dirty = status.lines().any(|l| !l.starts_with('#'));
+    Some((commit[..12].to_string(), dirty))
 }
 
 #[cfg(test)]
@@ -78,9 +88,11 @@ mod tests {
             "a",
         ]);
         let clean = describe(Some(dir.path()));
+        let head = run(&["rev-parse", "--short=12", "HEAD"]);
+        let head = String::from_utf8_lossy(&head.stdout).trim().to_string();
         assert!(
-            clean.contains("(git ") && !clean.contains("+dirty"),
-            "{clean}"
+            clean.contains(&format!("(git {head})")) && !clean.contains("+dirty"),
+            "{clean} vs {head}"
         );
         std::fs::write(dir.path().join("a.txt"), "2").unwrap();
         assert!(describe(Some(dir.path())).ends_with("+dirty)"));
