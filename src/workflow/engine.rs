@@ -80,6 +80,9 @@ pub struct Engine {
     /// Where earlier run records are (`.buckle/runs`): the local scheduler reads the steps'
     /// last wall times from them to start the longest remaining path first.
     pub history: Option<PathBuf>,
+    /// Keys already computed, by instance, with their parts: a targeted run plans its
+    /// closure, then the whole workflow to widen its products (`run::widen`).
+    keys: plan::KeyMemo,
 }
 
 impl Engine {
@@ -117,6 +120,7 @@ impl Engine {
             data_dir,
             env: OnceLock::new(),
             history: None,
+            keys: plan::KeyMemo::default(),
             loader,
             forced: BTreeSet::new(),
             overrides: BTreeMap::new(),
@@ -252,6 +256,7 @@ impl Engine {
             &self.data_dir,
             &closure,
             &self.forced,
+            &self.keys,
         )
     }
 }

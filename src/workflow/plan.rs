@@ -2,10 +2,11 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::cache::Cache;
+use super::cache::{Cache, Listing};
 use super::code;
 use super::graph::Graph;
 use super::key::{KeyParts, hash_hex};
@@ -57,7 +58,14 @@ pub fn data_hash(
     Ok(h)
 }
 
-/// Keys and states for `closure` (topologically ordered instance indices).
+/// Instance → (key parts, key) computed by an earlier `plan` of the same engine.
+#[derive(Debug, Default)]
+pub struct KeyMemo(Mutex<BTreeMap<usize, (KeyParts, String)>>);
+
+/// Keys and states for `closure` (topologically ordered instance indices). A key whose parts
+/// equal those in `memo` is reused, any other computed and remembered; data hashes and
+/// states are always read afresh, so a plan after a data edit sees it.
+#[allow(clippy::too_many_arguments)]
 pub fn plan(
     spec: &Spec,
     graph: &Graph,
@@ -66,7 +74,12 @@ pub fn plan(
     data_dir: &Path,
     closure: &[usize],
     forced: &BTreeSet<usize>,
+    memo: &KeyMemo,
 ) -> Result<Vec<PlanRow>> {
+    let mut known = memo
+        .0
+        .lock()
+        .map_err(|_| Error::failed("key memo poisoned"))?;
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
     let mut code_of: BTreeMap<&str, BTreeMap<String, String>> = BTreeMap::new();
     let mut memo = BTreeMap::new();
@@ -113,27 +126,48 @@ pub fn plan(
             inputs,
             data,
         };
-        let key = parts.key();
-        keys.insert(i, key.clone());
-        let (state, reason) = if forced.contains(&i) {
-            (State::Stale, "forced (--force)".to_string())
-        } else if cache.contains_listed(&listing, &key) {
-            (State::Fresh, "cached".to_string())
-        } else {
-            match cache.pointer_listed(&listing, &inst.id) {
-                Some(old) => (State::Stale, parts.diff_reason(&old)),
-                None => (State::Missing, "never run".to_string()),
+        // serialising and hashing the parts is most of planning; equal parts, equal key
+        let key = match known.get(&i) {
+            Some((was, key)) if *was == parts => key.clone(),
+            _ => {
+                let key = parts.key();
+                known.insert(i, (parts.clone(), key.clone()));
+                key
             }
         };
-        rows.push(PlanRow {
-            id: inst.id.clone(),
-            state,
-            reason,
-            index: i,
-            parts,
-            key,
-        });
+        keys.insert(i, key.clone());
+        rows.push(row(cache, &listing, forced, i, &inst.id, parts, key));
     }
     stat.save();
     Ok(rows)
+}
+
+/// Instance `i`'s row: its state from the cache listing.
+fn row(
+    cache: &Cache,
+    listing: &Listing,
+    forced: &BTreeSet<usize>,
+    i: usize,
+    id: &str,
+    parts: KeyParts,
+    key: String,
+) -> PlanRow {
+    let (state, reason) = if forced.contains(&i) {
+        (State::Stale, "forced (--force)".to_string())
+    } else if cache.contains_listed(listing, &key) {
+        (State::Fresh, "cached".to_string())
+    } else {
+        match cache.pointer_listed(listing, id) {
+            Some(old) => (State::Stale, parts.diff_reason(&old)),
+            None => (State::Missing, "never run".to_string()),
+        }
+    };
+    PlanRow {
+        id: id.to_string(),
+        state,
+        reason,
+        index: i,
+        parts,
+        key,
+    }
 }
