@@ -542,3 +542,63 @@ fn the_longest_remaining_path_starts_first() {
     assert!(second.errors.is_empty());
     assert_eq!(order(), ["solo", "c1", "c2", "c3"]);
 }
+
+static LOADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+fn counting_loader(_: &Path) -> buckle::Result<buckle::workflow::Env> {
+    LOADS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    Ok(Arc::new(42u32))
+}
+
+/// Reads the environment (as the dataset steps do).
+struct ReadsEnv;
+impl StepKind for ReadsEnv {
+    type Params = SumParams;
+    type Output = f64;
+    const NAME: &'static str = "reads_env";
+    const VERSION: u32 = 1;
+    fn run(_: &SumParams, ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
+        Ok(StepOutput::new(f64::from(*ctx.env::<u32>()?)))
+    }
+}
+
+/// The environment is loaded when the data are first validated, and afterwards only by a
+/// run with a step that reads it: not by one whose steps never ask (issue 16).
+#[test]
+fn the_environment_loads_only_for_a_step_that_reads_it() {
+    let p = Project::new("");
+    let workflow = "seed: 1\nsteps:\n  - id: plain\n    kind: source\n    params: {value: 1.0}\n  \
+                    - id: data\n    kind: reads_env\n";
+    let mut r = registry();
+    r.register::<ReadsEnv>();
+    let engine = || {
+        let spec = Spec::parse("workflow.yaml", workflow, &r).expect("parse");
+        Engine::lazy(
+            r.clone(),
+            spec,
+            &[],
+            p.path().join("cache"),
+            p.path().join("data"),
+            Some(counting_loader),
+        )
+        .expect("engine")
+    };
+    let loads = || LOADS.load(std::sync::atomic::Ordering::SeqCst);
+    let e = engine();
+    assert_eq!(loads(), 1, "validated on first sight of the data");
+    let o = e.run(&["plain".to_string()], 2).expect("run");
+    assert!(o.errors.is_empty(), "{:?}", o.errors);
+    let mut again = engine();
+    again.force("plain").expect("force");
+    let o = again.run(&["plain".to_string()], 2).expect("run");
+    assert!(o.errors.is_empty());
+    assert_eq!(o.record.steps[0].outcome, Outcome::Ran);
+    assert_eq!(
+        loads(),
+        1,
+        "validated before; the step that ran did not read it"
+    );
+    let o = engine().run(&[], 2).expect("run");
+    assert!(o.errors.is_empty(), "{:?}", o.errors);
+    assert_eq!(loads(), 2, "the step that reads it loads it");
+}

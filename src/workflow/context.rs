@@ -8,12 +8,13 @@
 use std::any::Any;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::artifact::Artifact;
+use super::engine::{Env, EnvLoader};
 use crate::error::{Error, Result};
 
 /// The run-time view of one step instance.
@@ -28,7 +29,58 @@ pub struct StepContext {
     touched: Mutex<BTreeSet<String>>,
     /// In the order of `needs` (fan-ins in manifest species order).
     pub(crate) inputs: Vec<(String, Arc<Artifact>)>,
-    pub(crate) env: Arc<dyn Any + Send + Sync>,
+    pub(crate) env: LazyEnv,
+}
+
+/// The application's environment (the validated dataset), loaded by the first step that asks
+/// for it and shared by all: a run of steps that never read the dataset (the Kirchhoff
+/// sweep, a bead-chain study) does not load it at all.
+#[derive(Clone)]
+pub(crate) struct LazyEnv {
+    cell: Arc<OnceLock<Result<Env>>>,
+    load: Option<EnvLoader>,
+    data_dir: PathBuf,
+}
+
+impl LazyEnv {
+    /// Loaded from `data_dir` by `load` when first asked for (`()` without a loader).
+    pub(crate) fn new(load: Option<EnvLoader>, data_dir: PathBuf) -> Self {
+        LazyEnv {
+            cell: Arc::new(OnceLock::new()),
+            load,
+            data_dir,
+        }
+    }
+
+    /// Already loaded.
+    pub(crate) fn ready(env: Env) -> Self {
+        let cell = OnceLock::new();
+        let _ = cell.set(Ok(env));
+        LazyEnv {
+            cell: Arc::new(cell),
+            load: None,
+            data_dir: PathBuf::new(),
+        }
+    }
+
+    pub(crate) fn get(&self) -> Result<&Env> {
+        self.cell
+            .get_or_init(|| match self.load {
+                Some(load) => load(&self.data_dir),
+                None => Ok(Arc::new(())),
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// Has a loader (else the environment is `()` or given).
+    pub(crate) fn loads(&self) -> bool {
+        self.load.is_some()
+    }
+
+    pub(crate) fn is_loaded(&self) -> bool {
+        self.cell.get().is_some_and(|r| r.is_ok())
+    }
 }
 
 impl StepContext {
@@ -46,7 +98,7 @@ impl StepContext {
             reads: vec![],
             touched: Mutex::new(BTreeSet::new()),
             inputs: Vec::new(),
-            env,
+            env: LazyEnv::ready(env),
         }
     }
 
@@ -58,7 +110,7 @@ impl StepContext {
         data_dir: PathBuf,
         reads: Vec<String>,
         inputs: Vec<(String, Arc<Artifact>)>,
-        env: Arc<dyn Any + Send + Sync>,
+        env: LazyEnv,
     ) -> Self {
         StepContext {
             instance,
@@ -109,7 +161,7 @@ impl StepContext {
 
     /// The application's environment (the validated dataset), by type.
     pub fn env<T: 'static>(&self) -> Result<&T> {
-        self.env.downcast_ref::<T>().ok_or_else(|| {
+        self.env.get()?.downcast_ref::<T>().ok_or_else(|| {
             Error::failed(format!("{}: environment has the wrong type", self.instance))
         })
     }

@@ -5,10 +5,11 @@
 use std::any::Any;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 use super::cache::{Cache, CacheLock};
 use super::code;
+use super::context::LazyEnv;
 use super::graph::Graph;
 use super::kind::{self, Registry};
 use super::plan::{self, PlanRow};
@@ -68,8 +69,7 @@ pub struct Engine {
     pub data_dir: PathBuf,
     /// What steps may read beyond their inputs (the validated dataset), by downcast: given,
     /// or loaded on first need by `loader` (a run with nothing to compute never loads it).
-    env: OnceLock<Env>,
-    loader: Option<EnvLoader>,
+    env: LazyEnv,
     forced: BTreeSet<usize>,
     /// `--set` overrides as applied, `STEP.PARAM` → value: inputs, so they are recorded in
     /// the run record, the report and results.json (`provenance.overrides`).
@@ -97,8 +97,10 @@ impl Engine {
         env: Env,
     ) -> Result<Engine> {
         let engine = Engine::lazy(registry, spec, species, cache_dir, data_dir, None)?;
-        let _ = engine.env.set(env);
-        Ok(engine)
+        Ok(Engine {
+            env: LazyEnv::ready(env),
+            ..engine
+        })
     }
 
     /// As [`Engine::new`], the environment loaded from `data_dir` by `loader` when first
@@ -117,11 +119,10 @@ impl Engine {
             graph: Graph::default(),
             spec,
             cache,
+            env: LazyEnv::new(loader, data_dir.clone()),
             data_dir,
-            env: OnceLock::new(),
             history: None,
             keys: plan::KeyMemo::default(),
-            loader,
             forced: BTreeSet::new(),
             overrides: BTreeMap::new(),
             lock: None,
@@ -135,17 +136,12 @@ impl Engine {
 
     /// The environment, loading it if need be.
     pub fn env(&self) -> Result<&Env> {
-        if let Some(e) = self.env.get() {
-            return Ok(e);
-        }
-        let loaded = match self.loader {
-            Some(load) => load(&self.data_dir)?,
-            None => Arc::new(()),
-        };
-        let _ = self.env.set(loaded);
-        self.env
-            .get()
-            .ok_or_else(|| Error::failed("the environment could not be kept"))
+        self.env.get()
+    }
+
+    /// The environment as the steps get it: loaded by the first that asks.
+    pub(crate) fn lazy_env(&self) -> LazyEnv {
+        self.env.clone()
     }
 
     /// Refuse invalid data (exit 2, as a run would; done when the engine is bound), but only load and validate them when
@@ -153,7 +149,7 @@ impl Engine {
     /// from the stat cache, and a marker per (data content, source fingerprint) records a
     /// pass. Returns whether the data were validated this time.
     pub fn validate_data(&self) -> Result<bool> {
-        if self.loader.is_none() || self.env.get().is_some() {
+        if !self.env.loads() || self.env.is_loaded() {
             return Ok(false);
         }
         let marker = self

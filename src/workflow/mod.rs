@@ -36,7 +36,7 @@ pub use app::{App, Report, RunView};
 pub use artifact::{Artifact, Measurements, Summary, Table};
 pub use cache::Cache;
 pub use context::StepContext;
-pub use engine::Engine;
+pub use engine::{Engine, Env, EnvLoader};
 pub use executor::{Execution, Executor};
 pub use graph::Graph;
 pub use kind::{DynKind, Registry, StepKind, StepOutput};

@@ -22,9 +22,9 @@ use std::time::Instant;
 
 use super::artifact::Artifact;
 use super::cache::Cache;
-use super::context::StepContext;
+use super::context::{LazyEnv, StepContext};
 use super::cputime;
-use super::engine::{Engine, Env};
+use super::engine::Engine;
 use super::executor::{Execution, Executor};
 use super::key::KeyParts;
 use super::kind::DynKind;
@@ -98,14 +98,8 @@ pub fn execute(
             .unwrap_or_default();
         run.priority = critical_path(engine, to_run, &durations);
     }
-    // the environment (the dataset) is loaded only now that something is to be computed
-    let env = match engine.env() {
-        Ok(e) => e.clone(),
-        Err(e) => {
-            run.exec.errors.push(e);
-            return run.exec;
-        }
-    };
+    // the environment (the dataset) is loaded by the first step that reads it, if any
+    let env = engine.lazy_env();
     let (tx, rx) = mpsc::channel::<Done>();
     // Steps run on plain threads, at most `jobs` at once, each with a rayon pool of its own
     // (`Job::compute`): a rayon worker waiting on another pool would steal unrelated steps'
@@ -319,7 +313,7 @@ impl Coordinator<'_> {
     }
 
     /// The job of instance `i`: its kind, params, context (seed, declared reads, inputs).
-    fn job(&self, i: usize, env: Env) -> Option<Job> {
+    fn job(&self, i: usize, env: LazyEnv) -> Option<Job> {
         let (spec, graph) = (&self.engine.spec, &self.engine.graph);
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
