@@ -5,7 +5,7 @@
 use std::sync::OnceLock;
 
 use super::ProfileFitError;
-use super::model::{sample_contour, sample_with, stencil};
+use super::model::{Stencil, sample_contour, sample_with, stencil};
 use crate::dataset::schema::ContourRow;
 
 /// One frame of one event: points from head (index 0) to tail, in µm.
@@ -106,7 +106,7 @@ pub(crate) struct PreparedFrame {
     /// The frame shows only part of the filament: `s` is absolute arclength over L.
     pub partial: bool,
     /// `model::stencil` of `s` for the vertex count of the first contour sampled.
-    stencil: OnceLock<(usize, Vec<(usize, usize, f64)>)>,
+    stencil: OnceLock<(usize, Stencil)>,
 }
 
 impl PreparedFrame {

@@ -271,10 +271,13 @@ pub(crate) fn sample_contour(
     sample_with(vertices, &stencil(s, vertices.len()), length, out);
 }
 
-/// Where each s falls on a polyline of `vertices` points: (segment start, end, fraction).
-/// It depends on s and the vertex count only, so a frame computes it once for all the
-/// contours a fit compares it with (`PreparedFrame::sample`).
-pub(crate) fn stencil(s: &[f64], vertices: usize) -> Vec<(usize, usize, f64)> {
+/// Where each s falls on a polyline: (segment start, end, fraction).
+pub(crate) type Stencil = Vec<(usize, usize, f64)>;
+
+/// The [`Stencil`] of `s` on a polyline of `vertices` points. It depends on s and the vertex
+/// count only, so a frame computes it once for all the contours a fit compares it with
+/// (`PreparedFrame::sample`).
+pub(crate) fn stencil(s: &[f64], vertices: usize) -> Stencil {
     let n = vertices.saturating_sub(1).max(1);
     s.iter()
         .map(|&sj| {
