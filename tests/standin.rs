@@ -47,8 +47,9 @@ fn committed_events_are_recovered_from_their_frames() {
 /// profile fits' η (transverse) is twice the free-gliding f/v0 (figure 4b's relation moves off
 /// the diagonal), and the estimated ratio is 2 ± 0.3.
 #[test]
-#[ignore = "unmet (issue 15): the estimate is 1.67 against 2 ± 0.3; t0 and Γ come out low above \
-            4 Γc, biasing t0 v0/(Γ L). Run with --ignored to measure it."]
+#[ignore = "unmet (issue 15): the estimate is 1.67 against 2 ± 0.3 — the isotropic Kirchhoff \
+            model mixes η⊥ with the tail's tangential η∥ (1.82 below Γ ≈ 100, 1.3 above 250; \
+            README, Known limits). Run with --ignored to measure it."]
 fn friction_anisotropy_two_is_detected() {
     let p = project();
     let spec_path = p.path().join("data/synthetic.yaml");
