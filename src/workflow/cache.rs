@@ -58,6 +58,16 @@ struct FileStat {
     hashed_ns: u128,
 }
 
+/// The file's inode (0 where there is none): part of the stat both stat checks compare.
+#[cfg(unix)]
+pub(super) fn inode(m: &fs::Metadata) -> u64 {
+    std::os::unix::fs::MetadataExt::ino(m)
+}
+#[cfg(not(unix))]
+pub(super) fn inode(_: &fs::Metadata) -> u64 {
+    0
+}
+
 /// Within this of being hashed, a modification time proves nothing (as `stat_cache`).
 const RACY_NS: u128 = 1_000_000_000;
 
@@ -78,7 +88,7 @@ impl FileStat {
         Some(FileStat {
             size: m.len(),
             mtime_ns,
-            inode: super::stat_cache::inode(m),
+            inode: inode(m),
             hashed_ns,
         })
     }

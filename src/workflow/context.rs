@@ -14,7 +14,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::artifact::Artifact;
-use super::engine::{Env, EnvLoader};
 use crate::error::{Error, Result};
 
 /// The run-time view of one step instance.
@@ -31,6 +30,11 @@ pub struct StepContext {
     pub(crate) inputs: Vec<(String, Arc<Artifact>)>,
     pub(crate) env: LazyEnv,
 }
+
+/// What steps read beyond their inputs (the app's validated dataset), by downcast.
+pub type Env = Arc<dyn Any + Send + Sync>;
+/// Loads (and validates) the environment from the data folder.
+pub type EnvLoader = fn(&std::path::Path) -> Result<Env>;
 
 /// The application's environment (the validated dataset), loaded by the first step that asks
 /// for it and shared by all: a run of steps that never read the dataset (the Kirchhoff

@@ -2,14 +2,13 @@
 //! overrides (`--set`, `--force`) applied, and the plan it implies. Running lives in
 //! [`super::run`], so the executors depend on this module and not the other way round.
 
-use std::any::Any;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use super::cache::{Cache, CacheLock};
 use super::code;
 use super::context::LazyEnv;
+pub use super::context::{Env, EnvLoader};
 use super::graph::Graph;
 use super::kind::{self, Registry};
 use super::plan::{self, PlanRow};
@@ -17,11 +16,6 @@ use super::spec::Spec;
 use super::stat_cache::StatCache;
 use super::suggest;
 use crate::error::{Error, Result};
-
-/// What steps read beyond their inputs (the app's validated dataset), by downcast.
-pub type Env = Arc<dyn Any + Send + Sync>;
-/// Loads (and validates) the environment from the data folder.
-pub type EnvLoader = fn(&Path) -> Result<Env>;
 
 /// BLAKE3 over every file under `data_dir` (relative path and content hash, by the stat
 /// cache), the source fingerprint and the toolchain: equal means the data validated before

@@ -10,7 +10,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::{Deserialize, Serialize};
 
-use super::cache::atomic_write;
+use super::cache::{atomic_write, inode};
 use super::key::hash_hex;
 
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -34,15 +34,6 @@ fn ns(t: SystemTime) -> u128 {
     t.duration_since(UNIX_EPOCH)
         .map(|d| d.as_nanos())
         .unwrap_or(0)
-}
-
-#[cfg(unix)]
-pub(super) fn inode(m: &std::fs::Metadata) -> u64 {
-    std::os::unix::fs::MetadataExt::ino(m)
-}
-#[cfg(not(unix))]
-pub(super) fn inode(_: &std::fs::Metadata) -> u64 {
-    0
 }
 
 /// Within this of being hashed, a modification time proves nothing.
