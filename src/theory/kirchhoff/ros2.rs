@@ -156,11 +156,11 @@ pub struct Ros2<L: StageSolver = DenseFiniteDifference> {
     pub solver: L,
     jacobian_age: usize,
     factorised_h: Option<f64>,
-    k1: Vec<f64>,
-    k2: Vec<f64>,
-    tmp_y: Vec<f64>,
-    tmp_f: Vec<f64>,
-    y_new: Vec<f64>,
+    pub(super) k1: Vec<f64>,
+    pub(super) k2: Vec<f64>,
+    pub(super) tmp_y: Vec<f64>,
+    pub(super) tmp_f: Vec<f64>,
+    pub(super) y_new: Vec<f64>,
 }
 
 impl Ros2<DenseFiniteDifference> {
@@ -213,7 +213,27 @@ impl<L: StageSolver> Ros2<L> {
         fy: &[f64],
         h: f64,
     ) -> Result<f64, TheoryError> {
-        let n = y.len();
+        self.prepare(sys, y, fy, h)?;
+        self.solver.solve(fy, &mut self.k1)?;
+        self.stage_point(y, h);
+        sys.rhs(&self.tmp_y, &mut self.tmp_f);
+        self.rhs_evaluations += 1;
+        self.second_stage_rhs();
+        self.solver.solve(&self.tmp_f, &mut self.k2)?;
+        Ok(self.combine(y, h))
+    }
+
+    // The phases of [`Self::step`], apart so that `lanes.rs` can run the stage solves and the
+    // right-hand side of several runs interleaved, with every run's arithmetic unchanged.
+
+    /// Before the stages: a fresh J when due, I − γhJ factorised for h.
+    pub(super) fn prepare(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        y: &[f64],
+        fy: &[f64],
+        h: f64,
+    ) -> Result<(), TheoryError> {
         // Jacobian reuse: a fresh J every `max_jacobian_age` steps; W = I − γhJ refactorised
         // whenever J or h changed. Accuracy does not depend on J (W-method), only stability
         // does, and J changes slowly (it is invariant under rigid rotation, depends on shape).
@@ -229,26 +249,35 @@ impl<L: StageSolver> Ros2<L> {
             self.factorised_h = Some(h);
             self.lu_factorisations += 1;
         }
-        self.solver.solve(fy, &mut self.k1)?;
-        for i in 0..n {
+        Ok(())
+    }
+
+    /// The second stage's point y + h k₁ (into `tmp_y`), once k₁ is solved.
+    pub(super) fn stage_point(&mut self, y: &[f64], h: f64) {
+        for i in 0..y.len() {
             self.tmp_y[i] = y[i] + h * self.k1[i];
         }
-        sys.rhs(&self.tmp_y, &mut self.tmp_f);
-        self.rhs_evaluations += 1;
-        for i in 0..n {
+    }
+
+    /// The second stage's right-hand side f(y + h k₁) − 2k₁, once `tmp_f` holds f(y + h k₁).
+    pub(super) fn second_stage_rhs(&mut self) {
+        for i in 0..self.k1.len() {
             self.tmp_f[i] -= 2.0 * self.k1[i];
         }
-        self.solver.solve(&self.tmp_f, &mut self.k2)?;
+    }
+
+    /// yₙ₊₁ (into `y_new`) and the error estimate, once k₂ is solved.
+    pub(super) fn combine(&mut self, y: &[f64], h: f64) -> f64 {
         let mut err_max = 0.0f64;
         let mut y_max = 0.0f64;
-        for i in 0..n {
+        for i in 0..y.len() {
             let (k1, k2) = (self.k1[i], self.k2[i]);
             self.y_new[i] = y[i] + h * (1.5 * k1 + 0.5 * k2);
             err_max = err_max.max((0.5 * h * (k1 + k2)).abs());
             y_max = y_max.max(y[i].abs()).max(self.y_new[i].abs());
         }
         let error = err_max / (self.rtol * y_max);
-        Ok(if error.is_nan() { f64::INFINITY } else { error })
+        if error.is_nan() { f64::INFINITY } else { error }
     }
 }
 

@@ -106,20 +106,6 @@ pub struct BucklingRun {
     pub jacobians: usize,
 }
 
-struct Kirchhoff {
-    d: Discretisation,
-    ws: Workspace,
-}
-
-impl OdeSystem for Kirchhoff {
-    fn dim(&self) -> usize {
-        self.d.n
-    }
-    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
-        self.d.rhs(y, dy, &mut self.ws);
-    }
-}
-
 /// A stored step end: time, state, derivative.
 type Knot<'a> = (f64, &'a [f64], &'a [f64]);
 
@@ -211,131 +197,240 @@ impl Trajectory {
     }
 }
 
+/// The right-hand side of a run as an [`OdeSystem`], with its own scratch.
+pub(super) struct Kirchhoff {
+    pub(super) d: Discretisation,
+    ws: Workspace,
+}
+
+impl Kirchhoff {
+    pub(super) fn new(d: &Discretisation) -> Self {
+        Kirchhoff {
+            d: d.clone(),
+            ws: Workspace::new(d.n),
+        }
+    }
+}
+
+impl OdeSystem for Kirchhoff {
+    fn dim(&self) -> usize {
+        self.d.n
+    }
+    fn rhs(&mut self, y: &[f64], dy: &mut [f64]) {
+        self.d.rhs(y, dy, &mut self.ws);
+    }
+}
+
+/// A run between steps: the step-size control, the termination tests and the record of the
+/// accepted steps. Shared by [`integrate`] (one run) and `lanes.rs` (several interleaved), so
+/// that both take the same steps.
+pub(super) struct Progress {
+    d: Discretisation,
+    lambda: f64,
+    pub(super) h: f64,
+    pub(super) t: f64,
+    t_max: f64,
+    head0: f64,
+    accepted: usize,
+    rejected: usize,
+    traj: Trajectory,
+    trajectory: Vec<(f64, f64)>,
+}
+
+impl Progress {
+    /// The run's start: the linear mode at the initial head angle, y, and f(y) evaluated by
+    /// `sys` (one right-hand side, counted by the caller).
+    pub(super) fn start(
+        d: &Discretisation,
+        options: &RunOptions,
+        sys: &mut dyn OdeSystem,
+    ) -> Result<(Progress, Vec<f64>, Vec<f64>), TheoryError> {
+        let n = d.n;
+        let mode = match options.stage_method {
+            StageMethod::AnalyticBanded => linear_mode(d)?,
+            StageMethod::DenseFiniteDifference => linear_mode_dense(d)?,
+        };
+        let lambda = mode.growth_rate;
+        let y: Vec<f64> = mode
+            .mode
+            .iter()
+            .map(|v| v * options.initial_head_angle)
+            .collect();
+        let mut f = vec![0.0; n];
+        sys.rhs(&y, &mut f);
+        let mut traj = Trajectory {
+            n,
+            ts: Vec::new(),
+            ys: Vec::new(),
+            fs: Vec::new(),
+        };
+        traj.push(0.0, &y, &f);
+        let head0 = d.head_angle(&y);
+        let rate_scale = lambda.abs().max(1.0);
+        let progress = Progress {
+            d: d.clone(),
+            lambda,
+            h: 1e-2 / rate_scale,
+            t: 0.0,
+            t_max: options.max_time_growth_units / rate_scale,
+            head0,
+            accepted: 0,
+            rejected: 0,
+            traj,
+            trajectory: vec![(0.0, head0)],
+        };
+        Ok((progress, y, f))
+    }
+
+    /// Whether another step may be attempted (else the run stagnated).
+    pub(super) fn may_step(&self, options: &RunOptions) -> bool {
+        self.accepted + self.rejected < options.max_steps && self.t < self.t_max
+    }
+
+    /// Whether a step with this error estimate and solution is accepted.
+    pub(super) fn acceptable(error: f64, y_new: &[f64]) -> bool {
+        !(error > 1.0 || !y_new.iter().all(|x| x.is_finite()))
+    }
+
+    /// After a rejected step: a smaller h (the caller invalidates the Jacobian).
+    pub(super) fn reject(&mut self, error: f64) -> Result<(), TheoryError> {
+        self.rejected += 1;
+        self.h *= step_factor(error).min(0.5);
+        if self.h < 1e-14 * (self.t + self.h).max(1e-300) {
+            return Err(TheoryError::Integration {
+                t: self.t,
+                why: format!(
+                    "step size underflow (h = {:e}) at Γ = {}",
+                    self.h, self.d.gamma
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// After an accepted step to y with f = f(y): records it; `Some` when the run ended.
+    pub(super) fn accept(
+        &mut self,
+        error: f64,
+        y: &[f64],
+        f: &[f64],
+        options: &RunOptions,
+    ) -> Option<RunStatus> {
+        self.accepted += 1;
+        self.t += self.h;
+        let head = self.d.head_angle(y);
+        self.traj.push(self.t, y, f);
+        self.trajectory.push((self.t, head));
+        if head >= options.final_head_angle {
+            return Some(RunStatus::Buckled);
+        }
+        if head.abs() < 0.1 * self.head0 {
+            return Some(RunStatus::Decayed);
+        }
+        // Keep h (and the factorisation) unless the controller asks for a clear change.
+        let factor = step_factor(error);
+        if !(0.9..=1.5).contains(&factor) {
+            self.h *= factor;
+        }
+        None
+    }
+
+    /// The run's record; for `Buckled`, the 90° moment and the snapshots.
+    pub(super) fn finish<L: StageSolver>(
+        self,
+        status: RunStatus,
+        options: &RunOptions,
+        ros: &Ros2<L>,
+    ) -> BucklingRun {
+        let Progress {
+            d,
+            lambda,
+            accepted,
+            rejected,
+            traj,
+            trajectory,
+            ..
+        } = self;
+        let n = d.n;
+        let mut run = BucklingRun {
+            gamma: d.gamma,
+            n,
+            status,
+            linear_growth_rate: lambda,
+            times: Vec::new(),
+            profiles: Vec::new(),
+            head_angles: Vec::new(),
+            trajectory,
+            accepted_steps: accepted,
+            rejected_steps: rejected,
+            rhs_evaluations: ros.rhs_evaluations,
+            lu_factorisations: ros.lu_factorisations,
+            jacobians: ros.jacobians,
+        };
+        if status != RunStatus::Buckled {
+            return run;
+        }
+        // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
+        let k = traj.ts.len() - 1;
+        let mut buf = vec![0.0; n];
+        let head_at = |tq: f64, buf: &mut [f64]| {
+            hermite(traj.knot(k - 1), traj.knot(k), tq, buf);
+            d.head_angle(buf)
+        };
+        let (mut lo, mut hi) = (traj.ts[k - 1], traj.ts[k]);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if head_at(mid, &mut buf) >= options.final_head_angle {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let t_end = hi;
+        let m = options.snapshots;
+        let mut seg = 0usize;
+        for j in 0..m {
+            let tq = t_end * j as f64 / (m - 1) as f64;
+            while seg + 1 < k && traj.ts[seg + 1] < tq {
+                seg += 1;
+            }
+            let mut phi = vec![0.0; n];
+            hermite(traj.knot(seg), traj.knot(seg + 1), tq, &mut phi);
+            run.head_angles.push(d.head_angle(&phi));
+            run.times.push(tq);
+            run.profiles.push(phi);
+        }
+        run
+    }
+}
+
 fn integrate<L: StageSolver>(
     d: Discretisation,
     options: &RunOptions,
     solver: L,
 ) -> Result<BucklingRun, TheoryError> {
-    let (n, gamma) = (d.n, d.gamma);
-    let mode = match options.stage_method {
-        StageMethod::AnalyticBanded => linear_mode(&d)?,
-        StageMethod::DenseFiniteDifference => linear_mode_dense(&d)?,
-    };
-    let lambda = mode.growth_rate;
-    let mut y: Vec<f64> = mode
-        .mode
-        .iter()
-        .map(|v| v * options.initial_head_angle)
-        .collect();
-    let mut sys = Kirchhoff {
-        d: d.clone(),
-        ws: Workspace::new(n),
-    };
-    let mut ros = Ros2::with_solver(n, options.rtol, solver);
+    let mut sys = Kirchhoff::new(&d);
+    let mut ros = Ros2::with_solver(d.n, options.rtol, solver);
     ros.max_jacobian_age = options.max_jacobian_age.max(1);
-    let mut f = vec![0.0; n];
-    sys.rhs(&y, &mut f);
+    let (mut progress, mut y, mut f) = Progress::start(&d, options, &mut sys)?;
     ros.rhs_evaluations += 1;
-    let mut traj = Trajectory {
-        n,
-        ts: Vec::new(),
-        ys: Vec::new(),
-        fs: Vec::new(),
-    };
-    traj.push(0.0, &y, &f);
-    let head0 = d.head_angle(&y);
-    let mut trajectory = vec![(0.0, head0)];
-    let rate_scale = lambda.abs().max(1.0);
-    let t_max = options.max_time_growth_units / rate_scale;
-    let mut h = 1e-2 / rate_scale;
-    let (mut accepted, mut rejected) = (0usize, 0usize);
-    let mut t = 0.0;
     let mut status = RunStatus::Stagnated;
-    while accepted + rejected < options.max_steps && t < t_max {
-        let error = ros.step(&mut sys, &y, &f, h)?;
-        if error > 1.0 || !ros.y_new().iter().all(|x| x.is_finite()) {
-            rejected += 1;
-            h *= step_factor(error).min(0.5);
+    while progress.may_step(options) {
+        let error = ros.step(&mut sys, &y, &f, progress.h)?;
+        if !Progress::acceptable(error, ros.y_new()) {
+            progress.reject(error)?;
             ros.invalidate_jacobian();
-            if h < 1e-14 * (t + h).max(1e-300) {
-                return Err(TheoryError::Integration {
-                    t,
-                    why: format!("step size underflow (h = {h:e}) at Γ = {gamma}"),
-                });
-            }
             continue;
         }
-        accepted += 1;
-        t += h;
         ros.take_y_new(&mut y);
         sys.rhs(&y, &mut f);
         ros.rhs_evaluations += 1;
-        let head = d.head_angle(&y);
-        traj.push(t, &y, &f);
-        trajectory.push((t, head));
-        if head >= options.final_head_angle {
-            status = RunStatus::Buckled;
+        if let Some(end) = progress.accept(error, &y, &f, options) {
+            status = end;
             break;
         }
-        if head.abs() < 0.1 * head0 {
-            status = RunStatus::Decayed;
-            break;
-        }
-        // Keep h (and the factorisation) unless the controller asks for a clear change.
-        let factor = step_factor(error);
-        if !(0.9..=1.5).contains(&factor) {
-            h *= factor;
-        }
     }
-    let mut run = BucklingRun {
-        gamma,
-        n,
-        status,
-        linear_growth_rate: lambda,
-        times: Vec::new(),
-        profiles: Vec::new(),
-        head_angles: Vec::new(),
-        trajectory,
-        accepted_steps: accepted,
-        rejected_steps: rejected,
-        rhs_evaluations: ros.rhs_evaluations,
-        lu_factorisations: ros.lu_factorisations,
-        jacobians: ros.jacobians,
-    };
-    if status != RunStatus::Buckled {
-        return Ok(run);
-    }
-    // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
-    let k = traj.ts.len() - 1;
-    let mut buf = vec![0.0; n];
-    let head_at = |tq: f64, buf: &mut [f64]| {
-        hermite(traj.knot(k - 1), traj.knot(k), tq, buf);
-        d.head_angle(buf)
-    };
-    let (mut lo, mut hi) = (traj.ts[k - 1], traj.ts[k]);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if head_at(mid, &mut buf) >= options.final_head_angle {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let t_end = hi;
-    let m = options.snapshots;
-    let mut seg = 0usize;
-    for j in 0..m {
-        let tq = t_end * j as f64 / (m - 1) as f64;
-        while seg + 1 < k && traj.ts[seg + 1] < tq {
-            seg += 1;
-        }
-        let mut phi = vec![0.0; n];
-        hermite(traj.knot(seg), traj.knot(seg + 1), tq, &mut phi);
-        run.head_angles.push(d.head_angle(&phi));
-        run.times.push(tq);
-        run.profiles.push(phi);
-    }
-    Ok(run)
+    Ok(progress.finish(status, options, &ros))
 }
 
 impl BucklingRun {
