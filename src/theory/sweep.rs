@@ -1,14 +1,16 @@
 //! The profile library (Methods, "Numerics and fitting"): buckling runs for 30 activity
 //! coefficients from just above Γc to L/L_c ≈ 9 (Γ = 9³Γc ≈ 22,000), Γ − Γc geometric
 //! ([`library_gammas`], the workflow's library; [`default_gammas`] is the older set geometric in
-//! Γ), run in parallel with rayon (results collected in index order, so the library is bit-identical at any
-//! thread count), plus the interpolation the profile fit needs: φ linear in s and t, and the
+//! Γ), run in parallel with rayon, several runs per thread interleaved (`kirchhoff::lanes`;
+//! results collected in index order, so the library is bit-identical at any thread count),
+//! plus the interpolation the profile fit needs: φ linear in s and t, and the
 //! contour x(s), y(s) with the head at the origin.
 
 use super::TheoryError;
 use super::critical::critical_gamma;
-use super::kirchhoff::{RunOptions, RunStatus, buckling_run};
+use super::kirchhoff::{BucklingRun, RunOptions, RunStatus, StageMethod, buckling_run, lanes};
 use rayon::prelude::*;
+use std::sync::atomic::AtomicUsize;
 
 /// One Γ of the library; times in units of t₀ = L⁴η/B, profiles φ_i at the n midpoints.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -93,15 +95,43 @@ pub fn geometric_gammas(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 }
 
 /// Runs all Γ in parallel; any run that does not reach the final head angle is an error naming
-/// its Γ and status.
+/// its Γ and status (the first such in the order of `gammas`).
+///
+/// With the banded stages the runs go through [`lanes::run_queue`]: one worker per rayon
+/// thread, each advancing [`lanes::LANES`] runs in lockstep, the largest Γ first (they take
+/// the most steps, ~300 against ~170 near Γc, so the last runs handed out are the short ones
+/// and the threads finish together). Every run is bit-identical to [`buckling_run`] alone, and
+/// the results are put back in index order, so the library is bit-identical at any thread
+/// count and to the run-by-run path below (kept for the dense reference).
 pub fn profile_library(
     gammas: &[f64],
     options: &RunOptions,
 ) -> Result<ProfileLibrary, TheoryError> {
-    let runs: Vec<Result<ProfileEntry, TheoryError>> = gammas
-        .par_iter()
-        .map(|&g| {
-            let run = buckling_run(g, options)?;
+    let runs: Vec<Result<BucklingRun, TheoryError>> = match options.stage_method {
+        StageMethod::AnalyticBanded => {
+            let mut order: Vec<usize> = (0..gammas.len()).collect();
+            order.sort_by(|&a, &b| gammas[b].total_cmp(&gammas[a]));
+            let next = AtomicUsize::new(0);
+            let workers = rayon::current_num_threads()
+                .min(gammas.len().div_ceil(lanes::LANES))
+                .max(1);
+            let mut outcomes: Vec<(usize, Result<BucklingRun, TheoryError>)> = (0..workers)
+                .into_par_iter()
+                .flat_map_iter(|_| lanes::run_queue(gammas, &order, &next, options))
+                .collect();
+            outcomes.sort_by_key(|(index, _)| *index);
+            outcomes.into_iter().map(|(_, run)| run).collect()
+        }
+        StageMethod::DenseFiniteDifference => gammas
+            .par_iter()
+            .map(|&g| buckling_run(g, options))
+            .collect(),
+    };
+    let entries = runs
+        .into_iter()
+        .zip(gammas)
+        .map(|(run, &g)| {
+            let run = run?;
             if run.status != RunStatus::Buckled {
                 return Err(TheoryError::Integration {
                     t: run.trajectory.last().map_or(0.0, |p| p.0),
@@ -119,11 +149,11 @@ pub fn profile_library(
                 head_angles: run.head_angles,
             })
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(ProfileLibrary {
         n: options.n,
         options: options.clone(),
-        entries: runs.into_iter().collect::<Result<_, _>>()?,
+        entries,
     })
 }
 

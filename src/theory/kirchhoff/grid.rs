@@ -56,6 +56,139 @@ impl Workspace {
     }
 }
 
+/// Scratch for [`rhs_lanes`]: the arrays of [`Workspace`], node-major with the lanes inside.
+#[derive(Clone, Debug)]
+pub struct LaneWorkspace<const L: usize> {
+    c: Vec<[f64; L]>,
+    s: Vec<[f64; L]>,
+    r: Vec<[f64; L]>,
+    q: Vec<[f64; L]>,
+    diag: Vec<[f64; L]>,
+    upper: Vec<[f64; L]>,
+    sigma: Vec<[f64; L]>,
+}
+
+impl<const L: usize> LaneWorkspace<L> {
+    pub fn new(n: usize) -> Self {
+        let z = vec![[0.0; L]; n];
+        LaneWorkspace {
+            c: z.clone(),
+            s: z.clone(),
+            r: z.clone(),
+            q: z.clone(),
+            diag: z.clone(),
+            upper: z.clone(),
+            sigma: z,
+        }
+    }
+}
+
+/// [`Discretisation::rhs`] of L states at once (same n, each lane its own Γ), written so that
+/// every lane goes through exactly the operations of `rhs` in the same order: each lane's
+/// φ_t is bit-identical to `rhs`'s (`lanes_equal_scalar_rhs` checks it). The point is speed:
+/// sweeps (2) and (3) are recurrences (a division and two products per node in the Thomas
+/// pivots), latency-bound at one node per ~25 cycles, and L independent lanes fill those
+/// cycles, where one state alone leaves the core idle.
+pub fn rhs_lanes<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    ws: &mut LaneWorkspace<L>,
+) {
+    if n == 0 {
+        return;
+    }
+    assert!(
+        phi.iter().all(|p| p.len() == n) && phi_t.iter().all(|p| p.len() == n) && ws.c.len() == n,
+        "rhs_lanes: every lane and the workspace need n = {n} entries"
+    );
+    let k = Discretisation::new(n, 0.0);
+    let h = k.h();
+    let inv_h2 = 1.0 / (h * h);
+    for i in 0..n {
+        for l in 0..L {
+            let (s, c) = phi[l][i].sin_cos();
+            ws.s[i][l] = s;
+            ws.c[i][l] = c;
+        }
+    }
+    // (1), as in `rhs` (the ghost g_{n+1} = g_n is node n − 1 itself).
+    let (mut tail_s, mut tail_c) = ([0.0; L], [0.0; L]);
+    for i in (0..n).rev() {
+        let (s_i, c_i) = (ws.s[i], ws.c[i]);
+        let (s_next, c_next) = if i + 1 < n {
+            (ws.s[i + 1], ws.c[i + 1])
+        } else {
+            (s_i, c_i)
+        };
+        for l in 0..L {
+            let p = phi[l];
+            let int_s = h * tail_s[l] + 0.125 * h * (3.0 * s_i[l] + s_next[l]);
+            let int_c = h * tail_c[l] + 0.125 * h * (3.0 * c_i[l] + c_next[l]);
+            let left = if i > 0 { p[i - 1] } else { p[0] };
+            let right = if i + 1 < n { p[i + 1] } else { p[n - 1] };
+            ws.r[i][l] =
+                (left - 2.0 * p[i] + right) * inv_h2 - gamma[l] * (c_i[l] * int_s - s_i[l] * int_c);
+            if i + 1 < n {
+                ws.upper[i][l] = c_i[l] * c_next[l] + s_i[l] * s_next[l];
+                ws.sigma[i][l] = s_i[l] * c_next[l] - c_i[l] * s_next[l];
+            }
+            tail_s[l] += s_i[l];
+            tail_c[l] += c_i[l];
+        }
+    }
+    // (2) right side and Thomas forward sweep.
+    let mut pivot_prev = [0.0; L];
+    for i in 0..n {
+        let kd = k.k_diag(i);
+        for l in 0..L {
+            let mut b = 0.0;
+            if i > 0 {
+                b += ws.sigma[i - 1][l] * ws.r[i - 1][l];
+            }
+            if i + 1 < n {
+                b -= ws.sigma[i][l] * ws.r[i + 1][l];
+            }
+            let mut d = kd;
+            if i > 0 {
+                let m = -ws.upper[i - 1][l] * pivot_prev[l];
+                d += m * ws.upper[i - 1][l];
+                b -= m * ws.q[i - 1][l];
+            }
+            pivot_prev[l] = 1.0 / d;
+            ws.diag[i][l] = pivot_prev[l];
+            ws.q[i][l] = b;
+        }
+    }
+    // (3) back substitution.
+    for l in 0..L {
+        ws.q[n - 1][l] *= ws.diag[n - 1][l];
+    }
+    for i in (0..n - 1).rev() {
+        for l in 0..L {
+            ws.q[i][l] = (ws.q[i][l] + ws.upper[i][l] * ws.q[i + 1][l]) * ws.diag[i][l];
+        }
+    }
+    // (4) x = (K∘Γc) r + (K∘Σ) q.
+    let mut sigma_prev = [0.0; L];
+    for i in 0..n {
+        let kd = k.k_diag(i);
+        for l in 0..L {
+            let sigma_next = if i + 1 < n { ws.sigma[i][l] } else { 0.0 };
+            let mut v = kd * ws.r[i][l];
+            if i > 0 {
+                v += -ws.upper[i - 1][l] * ws.r[i - 1][l] + sigma_prev[l] * ws.q[i - 1][l];
+            }
+            if i + 1 < n {
+                v += -ws.upper[i][l] * ws.r[i + 1][l] - sigma_next * ws.q[i + 1][l];
+            }
+            phi_t[l][i] = v * inv_h2;
+            sigma_prev[l] = sigma_next;
+        }
+    }
+}
+
 impl Discretisation {
     pub fn new(n: usize, gamma: f64) -> Self {
         Discretisation { n, gamma }
@@ -326,5 +459,45 @@ mod tests {
         let mut out = vec![1.0; n];
         d.rhs(&rigid, &mut out, &mut Workspace::new(n));
         assert!(out.iter().all(|x| x.abs() < 1e-9), "{out:?}");
+    }
+    /// Every lane of `rhs_lanes` is bit-identical to the scalar `rhs` (the library's
+    /// interleaved runs rely on it), for n = 1 … 64 and different Γ per lane.
+    #[test]
+    fn lanes_equal_scalar_rhs() {
+        for &n in &[1usize, 2, 5, 64] {
+            let gammas = [35.0, 250.0, 4e3, 2.2e4];
+            let phis: Vec<Vec<f64>> = (0..4)
+                .map(|l| {
+                    (0..n)
+                        .map(|i| {
+                            let s = (i as f64 + 0.5) / n as f64;
+                            (1.0 + 0.3 * l as f64) * (3.0 * s).sin() + 0.4 * s
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut outs = vec![vec![0.0; n]; 4];
+            let mut ws = LaneWorkspace::<4>::new(n);
+            let [o0, o1, o2, o3] = &mut outs[..] else {
+                unreachable!()
+            };
+            rhs_lanes(
+                n,
+                gammas,
+                std::array::from_fn(|l| &phis[l][..]),
+                [&mut o0[..], &mut o1[..], &mut o2[..], &mut o3[..]],
+                &mut ws,
+            );
+            for l in 0..4 {
+                let mut scalar = vec![0.0; n];
+                Discretisation::new(n, gammas[l]).rhs(
+                    &phis[l],
+                    &mut scalar,
+                    &mut Workspace::new(n),
+                );
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&outs[l]), bits(&scalar), "n={n} lane {l}");
+            }
+        }
     }
 }

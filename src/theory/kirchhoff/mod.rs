@@ -15,11 +15,13 @@
 //! - [`stability`]: growth rate λ(Γ) and mode of the linearised discrete equation;
 //! - [`band`]: band LU and symmetric band inertia, for the linear-mode search;
 //! - [`ros2`]: the stiff time integrator;
-//! - [`run`]: one buckling run from the linear mode to a head angle of 90°.
+//! - [`run`]: one buckling run from the linear mode to a head angle of 90°;
+//! - [`lanes`]: many runs, several per thread in lockstep, each bit-identical to [`run`]'s.
 
 pub mod band;
 pub mod grid;
 pub mod jacobian;
+pub mod lanes;
 pub mod ros2;
 pub mod run;
 pub mod stability;

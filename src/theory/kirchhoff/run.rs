@@ -123,7 +123,7 @@ fn hermite((t0, y0, f0): Knot, (t1, y1, f1): Knot, t: f64, out: &mut [f64]) {
     }
 }
 
-fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
+pub(super) fn validate(gamma: f64, o: &RunOptions) -> Result<(), TheoryError> {
     let bad = |why: String| {
         Err(TheoryError::InvalidArgument {
             what: "buckling_run",
@@ -289,7 +289,8 @@ impl Progress {
 
     /// Whether a step with this error estimate and solution is accepted.
     pub(super) fn acceptable(error: f64, y_new: &[f64]) -> bool {
-        !(error > 1.0 || !y_new.iter().all(|x| x.is_finite()))
+        // `error` is never NaN (`Ros2::combine` reports a NaN estimate as infinite).
+        error <= 1.0 && y_new.iter().all(|x| x.is_finite())
     }
 
     /// After a rejected step: a smaller h (the caller invalidates the Jacobian).

@@ -261,6 +261,104 @@ impl BandedStage {
     }
 }
 
+/// The solve-time factors of L banded stages, interleaved lane by lane (node i, entry e:
+/// `[lane]`), so that [`Self::solve`] does every operation for all lanes at once.
+#[derive(Clone, Debug)]
+pub struct LaneFactors<const L: usize> {
+    n: usize,
+    dinv_c: Vec<[[f64; L]; 25]>,
+    x_top: Vec<[[f64; 9]; L]>,
+    dinv_e: Vec<[[f64; L]; 5]>,
+    g: Vec<[f64; L]>,
+    y: Vec<[[f64; L]; 5]>,
+}
+
+impl<const L: usize> LaneFactors<L> {
+    pub fn new(n: usize) -> Self {
+        LaneFactors {
+            n,
+            dinv_c: vec![[[0.0; L]; 25]; n],
+            x_top: vec![[[0.0; 9]; L]; n],
+            dinv_e: vec![[[0.0; L]; 5]; n],
+            g: vec![[0.0; L]; n],
+            y: vec![[[0.0; L]; 5]; n],
+        }
+    }
+
+    /// Takes `stage`'s current factorisation as lane `lane`.
+    pub fn load(&mut self, lane: usize, stage: &BandedStage) -> Result<(), TheoryError> {
+        if stage.eps.is_none() || stage.jacobian.n() != self.n || lane >= L {
+            return Err(TheoryError::LinearAlgebra(
+                "lane factors from an unfactorised stage (or wrong size)".into(),
+            ));
+        }
+        for i in 0..self.n {
+            for e in 0..25 {
+                self.dinv_c[i][e][lane] = stage.dinv_c[i][e];
+            }
+            self.x_top[i][lane] = stage.x_top[i];
+            for e in 0..5 {
+                self.dinv_e[i][e][lane] = stage.dinv_e[i][e];
+            }
+        }
+        Ok(())
+    }
+
+    /// [`BandedStage::solve`] in every lane with the loaded factorisations: each lane goes
+    /// through exactly the operations of `solve`, in the same order, so its k is bit-identical
+    /// to `solve`'s (`lanes_equal_scalar_solve`). Why lanes: a node's 5×5 and 3×3 products
+    /// are short dependent sums, and one stage leaves most of the core unused; with the lanes
+    /// innermost and contiguous, every multiply and subtract is a vector operation over L
+    /// independent stages.
+    pub fn solve(&mut self, g: [&[f64]; L], k: [&mut [f64]; L]) -> Result<(), TheoryError> {
+        let n = self.n;
+        if n == 0 || g.iter().any(|g| g.len() != n) || k.iter().any(|k| k.len() != n) {
+            return Err(TheoryError::LinearAlgebra(
+                "lane stage solve with a wrong length".into(),
+            ));
+        }
+        for i in 0..n {
+            for l in 0..L {
+                self.g[i][l] = g[l][i];
+            }
+        }
+        let mut next = [[0.0; L]; 5];
+        for i in (0..n).rev() {
+            let (dc, de, gi) = (&self.dinv_c[i], &self.dinv_e[i], &self.g[i]);
+            let mut y = [[0.0; L]; 5];
+            for row in 0..5 {
+                let mut v: [f64; L] = std::array::from_fn(|l| de[row][l] * gi[l]);
+                for col in 0..5 {
+                    for l in 0..L {
+                        v[l] -= dc[5 * row + col][l] * next[col][l];
+                    }
+                }
+                y[row] = v;
+            }
+            self.y[i] = y;
+            next = y;
+        }
+        // The head-to-tail sweep runs lane by lane: its 3×3 products are a tenth of the work.
+        for (l, k) in k.into_iter().enumerate() {
+            let mut prev = [self.y[0][0][l], self.y[0][1][l], self.y[0][2][l]];
+            k[0] = prev[0];
+            for i in 1..n {
+                let (x, y) = (&self.x_top[i][l], &self.y[i]);
+                let mut u = [0.0; 3];
+                for row in 0..3 {
+                    u[row] = y[row][l]
+                        - x[3 * row] * prev[0]
+                        - x[3 * row + 1] * prev[1]
+                        - x[3 * row + 2] * prev[2];
+                }
+                k[i] = u[0];
+                prev = u;
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -331,5 +429,48 @@ mod tests {
         let mut k = vec![0.0; 8];
         assert!(stage.solve(&[1.0; 8], &mut k).is_err());
         assert!(stage.factorise(-1.0).is_err());
+    }
+    /// Every lane of `LaneFactors::solve` is bit-identical to `solve` with the same factorisation.
+    #[test]
+    fn lanes_equal_scalar_solve() {
+        let n = 64;
+        let mut stages: Vec<BandedStage> = [35.0, 300.0, 22_000.0]
+            .iter()
+            .map(|&g| BandedStage::new(&Discretisation::new(n, g)))
+            .collect();
+        for (m, (st, eps)) in stages.iter_mut().zip([1e-9, 1e-6, 1e-3]).enumerate() {
+            let phi: Vec<f64> = bent(n).iter().map(|p| p * (1.0 + 0.2 * m as f64)).collect();
+            st.freeze(&phi);
+            st.factorise(eps).unwrap();
+        }
+        let gs: Vec<Vec<f64>> = (0..3)
+            .map(|m| {
+                (0..n)
+                    .map(|i| (0.3 * i as f64 + m as f64).sin() + 0.2)
+                    .collect()
+            })
+            .collect();
+        let mut lanes = LaneFactors::<3>::new(n);
+        for (m, st) in stages.iter().enumerate() {
+            lanes.load(m, st).unwrap();
+        }
+        let mut outs = vec![vec![0.0; n]; 3];
+        let [o0, o1, o2] = &mut outs[..] else {
+            unreachable!()
+        };
+        lanes
+            .solve(
+                [&gs[0][..], &gs[1][..], &gs[2][..]],
+                [&mut o0[..], &mut o1[..], &mut o2[..]],
+            )
+            .unwrap();
+        for m in 0..3 {
+            let mut k = vec![0.0; n];
+            stages[m].solve(&gs[m], &mut k).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&outs[m]), bits(&k), "lane {m}");
+        }
+        let unfactorised = BandedStage::new(&Discretisation::new(n, 50.0));
+        assert!(lanes.load(0, &unfactorised).is_err());
     }
 }
