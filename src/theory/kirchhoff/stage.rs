@@ -27,7 +27,7 @@
 //! D'_i = D_i − C_i X_{i+1}, X_i = D'_i⁻¹ A_i (5×3), then y_i = D'_i⁻¹(r_i − C_i y_{i+1}) and
 //! u_0 = y_0, u_i = y_i − X_i u_{i−1} — the block Thomas algorithm (Golub & Van Loan,
 //! *Matrix Computations*, 4th ed., §4.5.1), each D'_i factorised by LU with partial pivoting
-//! (nalgebra's fixed-size LU, after row equilibration), and D'_i⁻¹C_i, D'_i⁻¹e₀ kept so that a
+//! (a 5×5 LU written out as nalgebra's, after row equilibration), and D'_i⁻¹C_i, D'_i⁻¹e₀ kept so that a
 //! solve is two small matrix–vector products per node (~40 multiply-adds). Factorisation and
 //! solve are O(n), against O(n³) and O(n²) for the dense LU of I − εJ they replace.
 //!
@@ -38,11 +38,76 @@
 // Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix5, Matrix5x3, Vector5};
-
 use super::grid::Discretisation;
 use super::jacobian::FrozenJacobian;
 use crate::theory::TheoryError;
+
+/// LU factorisation with partial pivoting of one 5×5 block, written out: the operations of
+/// nalgebra 0.35's `LU::new` and `LU::solve` one by one, in their order (pivot = first
+/// largest |entry|, multipliers by the reciprocal pivot, column-oriented triangular solves),
+/// so the factors are bit-identical to the generic nalgebra code it replaced, at a fraction
+/// of its cost (the generic code's views, clones and per-column dispatch dominated a
+/// factorisation, ~25 % of a library). `factorisation_matches_nalgebra_lu` checks it.
+struct Lu5 {
+    /// L (unit, below the diagonal) and U, rows permuted.
+    m: [[f64; 5]; 5],
+    /// Row exchanged with row i at step i.
+    pivots: [usize; 5],
+}
+
+impl Lu5 {
+    /// `None` if a pivot column is all zero (nalgebra would skip it, leaving U singular).
+    fn new(mut m: [[f64; 5]; 5]) -> Option<Lu5> {
+        let mut pivots = [0; 5];
+        for i in 0..5 {
+            let mut piv = i;
+            let mut best = m[i][i].abs();
+            for r in i + 1..5 {
+                if m[r][i].abs() > best {
+                    best = m[r][i].abs();
+                    piv = r;
+                }
+            }
+            pivots[i] = piv;
+            let diag = m[piv][i];
+            if diag == 0.0 {
+                return None;
+            }
+            m.swap(i, piv);
+            let inv = 1.0 / diag;
+            for r in i + 1..5 {
+                m[r][i] *= inv;
+            }
+            for k in i + 1..5 {
+                let p = m[i][k];
+                for r in i + 1..5 {
+                    m[r][k] -= p * m[r][i];
+                }
+            }
+        }
+        Some(Lu5 { m, pivots })
+    }
+
+    /// b ← A⁻¹ b.
+    fn solve(&self, b: &mut [f64; 5]) {
+        for i in 0..5 {
+            b.swap(i, self.pivots[i]);
+        }
+        for i in 0..4 {
+            let coeff = b[i];
+            for j in i + 1..5 {
+                b[j] -= coeff * self.m[j][i];
+            }
+        }
+        for i in (0..5).rev() {
+            let coeff = b[i] / self.m[i][i];
+            b[i] = coeff;
+            for j in 0..i {
+                b[j] -= coeff * self.m[j][i];
+            }
+        }
+    }
+}
 
 /// The banded stage solver: the frozen Jacobian and the block factors of I − εJ.
 #[derive(Clone, Debug)]
@@ -50,7 +115,7 @@ pub struct BandedStage {
     pub jacobian: FrozenJacobian,
     /// X_i = D'_i⁻¹ A_i (5×3, columns k, ρ, δq of node i − 1); kept between factorisations only
     /// as scratch.
-    x_blocks: Vec<Matrix5x3<f64>>,
+    x_blocks: Vec<[[f64; 3]; 5]>,
     /// Solve-time factors, row-major: D'_i⁻¹ C_i (5×5), the first three rows of X_i (3×3), and
     /// D'_i⁻¹ e₀ times E1's equilibration factor (5).
     dinv_c: Vec<[f64; 25]>,
@@ -65,7 +130,7 @@ impl BandedStage {
         let n = d.n;
         BandedStage {
             jacobian: FrozenJacobian::new(d),
-            x_blocks: vec![Matrix5x3::zeros(); n],
+            x_blocks: vec![[[0.0; 3]; 5]; n],
             dinv_c: vec![[0.0; 25]; n],
             x_top: vec![[0.0; 9]; n],
             dinv_e: vec![[0.0; 5]; n],
@@ -81,61 +146,61 @@ impl BandedStage {
     }
 
     /// Diagonal block D_i of node i.
-    fn diagonal_block(&self, i: usize, eps: f64) -> Matrix5<f64> {
+    fn diagonal_block(&self, i: usize, eps: f64) -> [[f64; 5]; 5] {
         let j = &self.jacobian;
         let n = j.n();
         let h = j.d.h();
         let g = j.d.gamma;
         let inv_h2 = 1.0 / (h * h);
-        let mut b = Matrix5::zeros();
+        let mut b = [[0.0; 5]; 5];
         let p = j.p_diag(i);
-        b[(0, 0)] = 1.0;
-        b[(0, 1)] = -eps * p;
-        b[(1, 0)] = -j.x[i];
-        b[(1, 2)] = p;
+        b[0][0] = 1.0;
+        b[0][1] = -eps * p;
+        b[1][0] = -j.x[i];
+        b[1][2] = p;
         // −D² with mirror ghosts: 2/h² inside, 1/h² at either end (0 for a single segment).
         let neighbours = usize::from(i > 0) + usize::from(i + 1 < n);
         let local = if i + 1 < n { 0.375 * h } else { 0.5 * h };
-        b[(2, 0)] = neighbours as f64 * inv_h2 + g * (local - j.tau[i]) + j.q[i];
-        b[(2, 1)] = 1.0;
-        b[(2, 3)] = g * h * j.c[i];
-        b[(2, 4)] = g * h * j.s[i];
-        b[(3, 3)] = 1.0;
-        b[(4, 4)] = 1.0;
+        b[2][0] = neighbours as f64 * inv_h2 + g * (local - j.tau[i]) + j.q[i];
+        b[2][1] = 1.0;
+        b[2][3] = g * h * j.c[i];
+        b[2][4] = g * h * j.s[i];
+        b[3][3] = 1.0;
+        b[4][4] = 1.0;
         b
     }
 
     /// Coupling C_i of node i to node i + 1 (i < n − 1).
-    fn upper_block(&self, i: usize, eps: f64) -> Matrix5<f64> {
+    fn upper_block(&self, i: usize, eps: f64) -> [[f64; 5]; 5] {
         let j = &self.jacobian;
         let h = j.d.h();
         let g = j.d.gamma;
         let (p, nn) = (j.p_next(i), j.n_next(i));
-        let mut b = Matrix5::zeros();
-        b[(0, 1)] = -eps * p;
-        b[(0, 2)] = -eps * nn;
-        b[(1, 1)] = -nn;
-        b[(1, 2)] = p;
-        b[(2, 0)] = -1.0 / (h * h) + g * 0.125 * h * j.cos_next[i];
-        b[(3, 0)] = -j.c[i + 1];
-        b[(3, 3)] = -1.0;
-        b[(4, 0)] = -j.s[i + 1];
-        b[(4, 4)] = -1.0;
+        let mut b = [[0.0; 5]; 5];
+        b[0][1] = -eps * p;
+        b[0][2] = -eps * nn;
+        b[1][1] = -nn;
+        b[1][2] = p;
+        b[2][0] = -1.0 / (h * h) + g * 0.125 * h * j.cos_next[i];
+        b[3][0] = -j.c[i + 1];
+        b[3][3] = -1.0;
+        b[4][0] = -j.s[i + 1];
+        b[4][4] = -1.0;
         b
     }
 
     /// Coupling A_i of node i to the k, ρ, δq of node i − 1 (i > 0).
-    fn lower_block(&self, i: usize, eps: f64) -> Matrix5x3<f64> {
+    fn lower_block(&self, i: usize, eps: f64) -> [[f64; 3]; 5] {
         let j = &self.jacobian;
         let h = j.d.h();
         // P_{i,i−1} = P_{i−1,i}, N_{i,i−1} = −N_{i−1,i}.
         let (p, nn) = (j.p_next(i - 1), -j.n_next(i - 1));
-        let mut b = Matrix5x3::zeros();
-        b[(0, 1)] = -eps * p;
-        b[(0, 2)] = -eps * nn;
-        b[(1, 1)] = -nn;
-        b[(1, 2)] = p;
-        b[(2, 0)] = -1.0 / (h * h);
+        let mut b = [[0.0; 3]; 5];
+        b[0][1] = -eps * p;
+        b[0][2] = -eps * nn;
+        b[1][1] = -nn;
+        b[1][2] = p;
+        b[2][0] = -1.0 / (h * h);
         b
     }
 
@@ -156,61 +221,71 @@ impl BandedStage {
             let mut c = if i + 1 < n {
                 self.upper_block(i, eps)
             } else {
-                Matrix5::zeros()
+                [[0.0; 5]; 5]
             };
             let mut a = if i > 0 {
                 self.lower_block(i, eps)
             } else {
-                Matrix5x3::zeros()
+                [[0.0; 3]; 5]
             };
             // Row equilibration: the five equations have entries of very different sizes
             // (1 and ε/h² in E1, 1/h² in E3), and pivoting across unscaled rows would mix them.
             let mut g_scale = 1.0;
             for row in 0..5 {
-                let big = d
-                    .row(row)
-                    .amax()
-                    .max(c.row(row).amax())
-                    .max(a.row(row).amax());
+                let big = d[row]
+                    .iter()
+                    .chain(&c[row])
+                    .chain(&a[row])
+                    .fold(0.0f64, |m, x| m.max(x.abs()));
                 let scale = 1.0 / big;
-                d.row_mut(row).scale_mut(scale);
-                c.row_mut(row).scale_mut(scale);
-                a.row_mut(row).scale_mut(scale);
+                d[row].iter_mut().for_each(|x| *x *= scale);
+                c[row].iter_mut().for_each(|x| *x *= scale);
+                a[row].iter_mut().for_each(|x| *x *= scale);
                 if row == 0 {
                     g_scale = scale;
                 }
             }
             if i + 1 < n {
-                let cx = c * self.x_blocks[i + 1];
-                for col in 0..3 {
-                    for row in 0..5 {
-                        d[(row, col)] -= cx[(row, col)];
+                let x = &self.x_blocks[i + 1];
+                for row in 0..5 {
+                    for col in 0..3 {
+                        let mut cx = c[row][0] * x[0][col];
+                        for k in 1..5 {
+                            cx += c[row][k] * x[k][col];
+                        }
+                        d[row][col] -= cx;
                     }
                 }
             }
-            let lu = d.lu();
-            let u = lu.u();
+            let lu = Lu5::new(d).ok_or_else(|| singular(i))?;
             let smallest = (0..5)
-                .map(|k| u[(k, k)].abs())
+                .map(|k| lu.m[k][k].abs())
                 .fold(f64::INFINITY, f64::min);
             if !(smallest.is_finite() && smallest > 0.0) {
                 return Err(singular(i));
             }
-            let dc = lu.solve(&c).ok_or_else(|| singular(i))?;
-            let de = lu
-                .solve(&Vector5::new(g_scale, 0.0, 0.0, 0.0, 0.0))
-                .ok_or_else(|| singular(i))?;
-            for row in 0..5 {
-                for col in 0..5 {
-                    self.dinv_c[i][5 * row + col] = dc[(row, col)];
+            let mut e = [g_scale, 0.0, 0.0, 0.0, 0.0];
+            lu.solve(&mut e);
+            for col in 0..5 {
+                let mut b: [f64; 5] = std::array::from_fn(|row| c[row][col]);
+                lu.solve(&mut b);
+                for row in 0..5 {
+                    self.dinv_c[i][5 * row + col] = b[row];
                 }
-                self.dinv_e[i][row] = de[row];
             }
+            self.dinv_e[i] = e;
             if i > 0 {
-                let x = lu.solve(&a).ok_or_else(|| singular(i))?;
+                let mut x = [[0.0; 3]; 5];
+                for col in 0..3 {
+                    let mut b: [f64; 5] = std::array::from_fn(|row| a[row][col]);
+                    lu.solve(&mut b);
+                    for row in 0..5 {
+                        x[row][col] = b[row];
+                    }
+                }
                 for row in 0..3 {
                     for col in 0..3 {
-                        self.x_top[i][3 * row + col] = x[(row, col)];
+                        self.x_top[i][3 * row + col] = x[row][col];
                     }
                 }
                 self.x_blocks[i] = x;
@@ -472,5 +547,34 @@ mod tests {
         }
         let unfactorised = BandedStage::new(&Discretisation::new(n, 50.0));
         assert!(lanes.load(0, &unfactorised).is_err());
+    }
+    /// The written-out 5×5 LU solves bit-identically to nalgebra's `LU` (the code it replaced)
+    /// on blocks that need pivoting, with entries over many decades as the stage blocks have.
+    #[test]
+    fn factorisation_matches_nalgebra_lu() {
+        for seed in 0..200u32 {
+            let entry = |r: usize, c: usize| {
+                let x = ((seed as f64 + 1.0) * (r as f64 * 7.3 + c as f64 * 1.9 + 0.5)).sin();
+                let decade = ((seed as usize + 3 * r + c) % 9) as f64 - 4.0;
+                if (seed as usize + r * c).is_multiple_of(5) {
+                    0.0
+                } else {
+                    x * 10f64.powf(decade)
+                }
+            };
+            let m: [[f64; 5]; 5] = std::array::from_fn(|r| std::array::from_fn(|c| entry(r, c)));
+            let reference = nalgebra::Matrix5::from_fn(|r, c| m[r][c]).lu();
+            let Some(lu) = Lu5::new(m) else {
+                assert!(!reference.is_invertible(), "seed {seed}");
+                continue;
+            };
+            let rhs = nalgebra::Vector5::from_fn(|r, _| (r as f64 + seed as f64).cos());
+            let expected = reference.solve(&rhs).unwrap();
+            let mut b: [f64; 5] = std::array::from_fn(|r| rhs[r]);
+            lu.solve(&mut b);
+            for r in 0..5 {
+                assert_eq!(b[r].to_bits(), expected[r].to_bits(), "seed {seed} row {r}");
+            }
+        }
     }
 }
