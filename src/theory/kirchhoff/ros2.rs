@@ -268,14 +268,21 @@ impl<L: StageSolver> Ros2<L> {
 
     /// yₙ₊₁ (into `y_new`) and the error estimate, once k₂ is solved.
     pub(super) fn combine(&mut self, y: &[f64], h: f64) -> f64 {
-        let mut err_max = 0.0f64;
-        let mut y_max = 0.0f64;
+        // Four running maxima instead of one: a max of non-negative numbers is exact and
+        // `f64::max` skips NaN, so the result does not depend on the order, while a single
+        // chain of `max` (with its NaN handling, ~8 cycles each) made this loop latency-bound.
+        const W: usize = 4;
+        let mut err_max = [0.0f64; W];
+        let mut y_max = [0.0f64; W];
         for i in 0..y.len() {
             let (k1, k2) = (self.k1[i], self.k2[i]);
             self.y_new[i] = y[i] + h * (1.5 * k1 + 0.5 * k2);
-            err_max = err_max.max((0.5 * h * (k1 + k2)).abs());
-            y_max = y_max.max(y[i].abs()).max(self.y_new[i].abs());
+            let w = i % W;
+            err_max[w] = err_max[w].max((0.5 * h * (k1 + k2)).abs());
+            y_max[w] = y_max[w].max(y[i].abs()).max(self.y_new[i].abs());
         }
+        let err_max = err_max.into_iter().fold(0.0f64, f64::max);
+        let y_max = y_max.into_iter().fold(0.0f64, f64::max);
         let error = err_max / (self.rtol * y_max);
         if error.is_nan() { f64::INFINITY } else { error }
     }

@@ -258,11 +258,14 @@ impl Progress {
             .collect();
         let mut f = vec![0.0; n];
         sys.rhs(&y, &mut f);
+        // Room for the steps a library run takes (170–310 at n = 64, rtol = 3e-3): growing
+        // the two n-wide arrays step by step cost a few per cent of a library in copies.
+        let rows = options.max_steps.min(320) + 1;
         let mut traj = Trajectory {
             n,
-            ts: Vec::new(),
-            ys: Vec::new(),
-            fs: Vec::new(),
+            ts: Vec::with_capacity(rows),
+            ys: Vec::with_capacity(rows * n),
+            fs: Vec::with_capacity(rows * n),
         };
         traj.push(0.0, &y, &f);
         let head0 = d.head_angle(&y);
