@@ -59,6 +59,7 @@ impl Workspace {
 /// Scratch for [`rhs_lanes`]: the arrays of [`Workspace`], node-major with the lanes inside.
 #[derive(Clone, Debug)]
 pub struct LaneWorkspace<const L: usize> {
+    phi: Vec<[f64; L]>,
     c: Vec<[f64; L]>,
     s: Vec<[f64; L]>,
     r: Vec<[f64; L]>,
@@ -72,6 +73,7 @@ impl<const L: usize> LaneWorkspace<L> {
     pub fn new(n: usize) -> Self {
         let z = vec![[0.0; L]; n];
         LaneWorkspace {
+            phi: z.clone(),
             c: z.clone(),
             s: z.clone(),
             r: z.clone(),
@@ -96,6 +98,38 @@ pub fn rhs_lanes<const L: usize>(
     phi_t: [&mut [f64]; L],
     ws: &mut LaneWorkspace<L>,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { rhs_lanes_avx2(n, gamma, phi, phi_t, ws) };
+        return;
+    }
+    rhs_lanes_body(n, gamma, phi, phi_t, ws);
+}
+
+/// [`rhs_lanes`] compiled for AVX2: four lanes are one vector. Vector adds, multiplies and
+/// divides round exactly as the scalar ones (no FMA is enabled, and Rust never contracts), so
+/// the result is the same bit for bit; only the speed differs.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rhs_lanes_avx2<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    ws: &mut LaneWorkspace<L>,
+) {
+    rhs_lanes_body(n, gamma, phi, phi_t, ws);
+}
+
+#[inline(always)]
+fn rhs_lanes_body<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    ws: &mut LaneWorkspace<L>,
+) {
     if n == 0 {
         return;
     }
@@ -108,57 +142,46 @@ pub fn rhs_lanes<const L: usize>(
     let inv_h2 = 1.0 / (h * h);
     for i in 0..n {
         for l in 0..L {
+            ws.phi[i][l] = phi[l][i];
             let (s, c) = phi[l][i].sin_cos();
             ws.s[i][l] = s;
             ws.c[i][l] = c;
         }
     }
-    // (1), as in `rhs` (the ghost g_{n+1} = g_n is node n − 1 itself).
+    // (1), as in `rhs`, with the end cases as row choices (mirror ghosts; the ghost
+    // g_{n+1} = g_n is node n − 1 itself). `upper` and `sigma` of node n − 1 (the node with
+    // itself) are written but never read, as in `rhs`.
     let (mut tail_s, mut tail_c) = ([0.0; L], [0.0; L]);
     for i in (0..n).rev() {
-        let (s_i, c_i) = (ws.s[i], ws.c[i]);
-        let (s_next, c_next) = if i + 1 < n {
-            (ws.s[i + 1], ws.c[i + 1])
-        } else {
-            (s_i, c_i)
-        };
+        let next = (i + 1).min(n - 1);
+        let (s_i, c_i, s_next, c_next) = (ws.s[i], ws.c[i], ws.s[next], ws.c[next]);
+        let (left, p, right) = (ws.phi[i.saturating_sub(1)], ws.phi[i], ws.phi[next]);
+        // Rows are computed into locals and stored whole: the workspace's arrays could alias
+        // for all the compiler knows, and interleaved loads and stores would keep it from
+        // vectorising over the lanes.
+        let (mut r, mut upper, mut sigma) = ([0.0; L], [0.0; L], [0.0; L]);
         for l in 0..L {
-            let p = phi[l];
             let int_s = h * tail_s[l] + 0.125 * h * (3.0 * s_i[l] + s_next[l]);
             let int_c = h * tail_c[l] + 0.125 * h * (3.0 * c_i[l] + c_next[l]);
-            let left = if i > 0 { p[i - 1] } else { p[0] };
-            let right = if i + 1 < n { p[i + 1] } else { p[n - 1] };
-            ws.r[i][l] =
-                (left - 2.0 * p[i] + right) * inv_h2 - gamma[l] * (c_i[l] * int_s - s_i[l] * int_c);
-            if i + 1 < n {
-                ws.upper[i][l] = c_i[l] * c_next[l] + s_i[l] * s_next[l];
-                ws.sigma[i][l] = s_i[l] * c_next[l] - c_i[l] * s_next[l];
-            }
+            r[l] = (left[l] - 2.0 * p[l] + right[l]) * inv_h2
+                - gamma[l] * (c_i[l] * int_s - s_i[l] * int_c);
+            upper[l] = c_i[l] * c_next[l] + s_i[l] * s_next[l];
+            sigma[l] = s_i[l] * c_next[l] - c_i[l] * s_next[l];
             tail_s[l] += s_i[l];
             tail_c[l] += c_i[l];
         }
+        (ws.r[i], ws.upper[i], ws.sigma[i]) = (r, upper, sigma);
     }
-    // (2) right side and Thomas forward sweep.
-    let mut pivot_prev = [0.0; L];
+    // (2) right side and Thomas forward sweep; the end nodes lack a neighbour's terms, so
+    // each of the four cases is its own branch-free loop over the lanes.
+    let mut pivot = [0.0; L];
     for i in 0..n {
         let kd = k.k_diag(i);
-        for l in 0..L {
-            let mut b = 0.0;
-            if i > 0 {
-                b += ws.sigma[i - 1][l] * ws.r[i - 1][l];
-            }
-            if i + 1 < n {
-                b -= ws.sigma[i][l] * ws.r[i + 1][l];
-            }
-            let mut d = kd;
-            if i > 0 {
-                let m = -ws.upper[i - 1][l] * pivot_prev[l];
-                d += m * ws.upper[i - 1][l];
-                b -= m * ws.q[i - 1][l];
-            }
-            pivot_prev[l] = 1.0 / d;
-            ws.diag[i][l] = pivot_prev[l];
-            ws.q[i][l] = b;
+        match (i > 0, i + 1 < n) {
+            (false, false) => thomas_node::<L, false, false>(ws, i, kd, &mut pivot),
+            (false, true) => thomas_node::<L, false, true>(ws, i, kd, &mut pivot),
+            (true, false) => thomas_node::<L, true, false>(ws, i, kd, &mut pivot),
+            (true, true) => thomas_node::<L, true, true>(ws, i, kd, &mut pivot),
         }
     }
     // (3) back substitution.
@@ -166,27 +189,103 @@ pub fn rhs_lanes<const L: usize>(
         ws.q[n - 1][l] *= ws.diag[n - 1][l];
     }
     for i in (0..n - 1).rev() {
+        let (upper, below, diag) = (ws.upper[i], ws.q[i + 1], ws.diag[i]);
         for l in 0..L {
-            ws.q[i][l] = (ws.q[i][l] + ws.upper[i][l] * ws.q[i + 1][l]) * ws.diag[i][l];
+            ws.q[i][l] = (ws.q[i][l] + upper[l] * below[l]) * diag[l];
         }
     }
-    // (4) x = (K∘Γc) r + (K∘Σ) q.
-    let mut sigma_prev = [0.0; L];
+    // (4) x = (K∘Γc) r + (K∘Σ) q, into `r` (each node reads only r of its neighbours, so
+    // the result goes to `diag`, free after (3)).
     for i in 0..n {
         let kd = k.k_diag(i);
-        for l in 0..L {
-            let sigma_next = if i + 1 < n { ws.sigma[i][l] } else { 0.0 };
-            let mut v = kd * ws.r[i][l];
-            if i > 0 {
-                v += -ws.upper[i - 1][l] * ws.r[i - 1][l] + sigma_prev[l] * ws.q[i - 1][l];
-            }
-            if i + 1 < n {
-                v += -ws.upper[i][l] * ws.r[i + 1][l] - sigma_next * ws.q[i + 1][l];
-            }
-            phi_t[l][i] = v * inv_h2;
-            sigma_prev[l] = sigma_next;
+        match (i > 0, i + 1 < n) {
+            (false, false) => combine_node::<L, false, false>(ws, i, kd, inv_h2),
+            (false, true) => combine_node::<L, false, true>(ws, i, kd, inv_h2),
+            (true, false) => combine_node::<L, true, false>(ws, i, kd, inv_h2),
+            (true, true) => combine_node::<L, true, true>(ws, i, kd, inv_h2),
         }
     }
+    for (l, out) in phi_t.into_iter().enumerate() {
+        for i in 0..n {
+            out[i] = ws.diag[i][l];
+        }
+    }
+}
+
+/// Node i of sweep (2) of [`rhs_lanes`]; `PREV`/`NEXT`: whether node i has a neighbour
+/// before / after it.
+#[inline(always)]
+fn thomas_node<const L: usize, const PREV: bool, const NEXT: bool>(
+    ws: &mut LaneWorkspace<L>,
+    i: usize,
+    kd: f64,
+    pivot: &mut [f64; L],
+) {
+    let zero = [0.0; L];
+    let (sigma_prev, r_prev, upper_prev, q_prev) = if PREV {
+        (ws.sigma[i - 1], ws.r[i - 1], ws.upper[i - 1], ws.q[i - 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let (sigma, r_next) = if NEXT {
+        (ws.sigma[i], ws.r[i + 1])
+    } else {
+        (zero, zero)
+    };
+    let mut q = [0.0; L];
+    for l in 0..L {
+        let mut b = 0.0;
+        if PREV {
+            b += sigma_prev[l] * r_prev[l];
+        }
+        if NEXT {
+            b -= sigma[l] * r_next[l];
+        }
+        let mut d = kd;
+        if PREV {
+            let m = -upper_prev[l] * pivot[l];
+            d += m * upper_prev[l];
+            b -= m * q_prev[l];
+        }
+        pivot[l] = 1.0 / d;
+        q[l] = b;
+    }
+    ws.diag[i] = *pivot;
+    ws.q[i] = q;
+}
+
+/// Node i of sweep (4) of [`rhs_lanes`], into `diag[i]`.
+#[inline(always)]
+fn combine_node<const L: usize, const PREV: bool, const NEXT: bool>(
+    ws: &mut LaneWorkspace<L>,
+    i: usize,
+    kd: f64,
+    inv_h2: f64,
+) {
+    let zero = [0.0; L];
+    let (upper_prev, r_prev, sigma_prev, q_prev) = if PREV {
+        (ws.upper[i - 1], ws.r[i - 1], ws.sigma[i - 1], ws.q[i - 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let (upper, r_next, sigma, q_next) = if NEXT {
+        (ws.upper[i], ws.r[i + 1], ws.sigma[i], ws.q[i + 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let r = ws.r[i];
+    let mut x = [0.0; L];
+    for l in 0..L {
+        let mut v = kd * r[l];
+        if PREV {
+            v += -upper_prev[l] * r_prev[l] + sigma_prev[l] * q_prev[l];
+        }
+        if NEXT {
+            v += -upper[l] * r_next[l] - sigma[l] * q_next[l];
+        }
+        x[l] = v * inv_h2;
+    }
+    ws.diag[i] = x;
 }
 
 impl Discretisation {

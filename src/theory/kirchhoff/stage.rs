@@ -88,26 +88,36 @@ impl Lu5 {
         Some(Lu5 { m, pivots })
     }
 
-    /// b ← A⁻¹ b.
-    fn solve(&self, b: &mut [f64; 5]) {
+    /// b ← A⁻¹ b for each of the columns of b, each column by `LU::solve`'s operations.
+    fn solve<const M: usize>(&self, b: &mut [[f64; M]; 5]) {
         for i in 0..5 {
             b.swap(i, self.pivots[i]);
         }
         for i in 0..4 {
             let coeff = b[i];
             for j in i + 1..5 {
-                b[j] -= coeff * self.m[j][i];
+                let l = self.m[j][i];
+                for col in 0..M {
+                    b[j][col] -= coeff[col] * l;
+                }
             }
         }
         for i in (0..5).rev() {
-            let coeff = b[i] / self.m[i][i];
+            let diag = self.m[i][i];
+            let coeff: [f64; M] = std::array::from_fn(|col| b[i][col] / diag);
             b[i] = coeff;
             for j in 0..i {
-                b[j] -= coeff * self.m[j][i];
+                let u = self.m[j][i];
+                for col in 0..M {
+                    b[j][col] -= coeff[col] * u;
+                }
             }
         }
     }
 }
+
+/// Right sides per block solve in [`BandedStage::factorise`]: C's 5 columns, e₀, A's 3.
+const RHS: usize = 9;
 
 /// The banded stage solver: the frozen Jacobian and the block factors of I − εJ.
 #[derive(Clone, Debug)]
@@ -206,6 +216,24 @@ impl BandedStage {
 
     /// Factorises I − εJ (block elimination from the tail, see the module doc).
     pub fn factorise(&mut self, eps: f64) -> Result<(), TheoryError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.factorise_avx2(eps) };
+        }
+        self.factorise_body(eps)
+    }
+
+    /// [`Self::factorise`] compiled for AVX2; bit-identical (vector arithmetic rounds as
+    /// scalar arithmetic does; no FMA is enabled and Rust never contracts).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn factorise_avx2(&mut self, eps: f64) -> Result<(), TheoryError> {
+        self.factorise_body(eps)
+    }
+
+    #[inline(always)]
+    fn factorise_body(&mut self, eps: f64) -> Result<(), TheoryError> {
         let n = self.jacobian.n();
         self.eps = None;
         if !(eps.is_finite() && eps > 0.0) {
@@ -232,11 +260,16 @@ impl BandedStage {
             // (1 and ε/h² in E1, 1/h² in E3), and pivoting across unscaled rows would mix them.
             let mut g_scale = 1.0;
             for row in 0..5 {
-                let big = d[row]
-                    .iter()
-                    .chain(&c[row])
-                    .chain(&a[row])
-                    .fold(0.0f64, |m, x| m.max(x.abs()));
+                // The largest |entry| of the row, as several short max chains: the maximum of
+                // non-negative numbers (`f64::max` skipping NaN) does not depend on the order.
+                let mut part = [0.0f64; 5];
+                for k in 0..5 {
+                    part[k] = part[k].max(d[row][k].abs()).max(c[row][k].abs());
+                }
+                for k in 0..3 {
+                    part[k] = part[k].max(a[row][k].abs());
+                }
+                let big = part.into_iter().fold(0.0f64, f64::max);
                 let scale = 1.0 / big;
                 d[row].iter_mut().for_each(|x| *x *= scale);
                 c[row].iter_mut().for_each(|x| *x *= scale);
@@ -264,29 +297,27 @@ impl BandedStage {
             if !(smallest.is_finite() && smallest > 0.0) {
                 return Err(singular(i));
             }
-            let mut e = [g_scale, 0.0, 0.0, 0.0, 0.0];
-            lu.solve(&mut e);
-            for col in 0..5 {
-                let mut b: [f64; 5] = std::array::from_fn(|row| c[row][col]);
-                lu.solve(&mut b);
-                for row in 0..5 {
-                    self.dinv_c[i][5 * row + col] = b[row];
-                }
+            // The right sides D'⁻¹ is needed for — C's five columns, g_scale·e₀, A's three
+            // columns — solved together (each column's operations as alone, all columns at
+            // once, which vectorises).
+            let mut b = [[0.0; RHS]; 5];
+            for row in 0..5 {
+                b[row][..5].copy_from_slice(&c[row]);
+                b[row][5] = if row == 0 { g_scale } else { 0.0 };
+                b[row][6..].copy_from_slice(&a[row]);
             }
-            self.dinv_e[i] = e;
+            lu.solve(&mut b);
+            for row in 0..5 {
+                self.dinv_c[i][5 * row..5 * row + 5].copy_from_slice(&b[row][..5]);
+                self.dinv_e[i][row] = b[row][5];
+            }
             if i > 0 {
                 let mut x = [[0.0; 3]; 5];
-                for col in 0..3 {
-                    let mut b: [f64; 5] = std::array::from_fn(|row| a[row][col]);
-                    lu.solve(&mut b);
-                    for row in 0..5 {
-                        x[row][col] = b[row];
-                    }
+                for row in 0..5 {
+                    x[row].copy_from_slice(&b[row][6..]);
                 }
                 for row in 0..3 {
-                    for col in 0..3 {
-                        self.x_top[i][3 * row + col] = x[row][col];
-                    }
+                    self.x_top[i][3 * row..3 * row + 3].copy_from_slice(&x[row]);
                 }
                 self.x_blocks[i] = x;
             }
@@ -342,7 +373,7 @@ impl BandedStage {
 pub struct LaneFactors<const L: usize> {
     n: usize,
     dinv_c: Vec<[[f64; L]; 25]>,
-    x_top: Vec<[[f64; 9]; L]>,
+    x_top: Vec<[[f64; L]; 9]>,
     dinv_e: Vec<[[f64; L]; 5]>,
     g: Vec<[f64; L]>,
     y: Vec<[[f64; L]; 5]>,
@@ -353,7 +384,7 @@ impl<const L: usize> LaneFactors<L> {
         LaneFactors {
             n,
             dinv_c: vec![[[0.0; L]; 25]; n],
-            x_top: vec![[[0.0; 9]; L]; n],
+            x_top: vec![[[0.0; L]; 9]; n],
             dinv_e: vec![[[0.0; L]; 5]; n],
             g: vec![[0.0; L]; n],
             y: vec![[[0.0; L]; 5]; n],
@@ -371,7 +402,9 @@ impl<const L: usize> LaneFactors<L> {
             for e in 0..25 {
                 self.dinv_c[i][e][lane] = stage.dinv_c[i][e];
             }
-            self.x_top[i][lane] = stage.x_top[i];
+            for e in 0..9 {
+                self.x_top[i][e][lane] = stage.x_top[i][e];
+            }
             for e in 0..5 {
                 self.dinv_e[i][e][lane] = stage.dinv_e[i][e];
             }
@@ -386,6 +419,24 @@ impl<const L: usize> LaneFactors<L> {
     /// innermost and contiguous, every multiply and subtract is a vector operation over L
     /// independent stages.
     pub fn solve(&mut self, g: [&[f64]; L], k: [&mut [f64]; L]) -> Result<(), TheoryError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.solve_avx2(g, k) };
+        }
+        self.solve_body(g, k)
+    }
+
+    /// [`Self::solve`] compiled for AVX2 (four lanes, one vector); bit-identical, as vector
+    /// arithmetic rounds as scalar arithmetic does (no FMA enabled, no contraction in Rust).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_avx2(&mut self, g: [&[f64]; L], k: [&mut [f64]; L]) -> Result<(), TheoryError> {
+        self.solve_body(g, k)
+    }
+
+    #[inline(always)]
+    fn solve_body(&mut self, g: [&[f64]; L], k: [&mut [f64]; L]) -> Result<(), TheoryError> {
         let n = self.n;
         if n == 0 || g.iter().any(|g| g.len() != n) || k.iter().any(|k| k.len() != n) {
             return Err(TheoryError::LinearAlgebra(
@@ -413,21 +464,26 @@ impl<const L: usize> LaneFactors<L> {
             self.y[i] = y;
             next = y;
         }
-        // The head-to-tail sweep runs lane by lane: its 3×3 products are a tenth of the work.
-        for (l, k) in k.into_iter().enumerate() {
-            let mut prev = [self.y[0][0][l], self.y[0][1][l], self.y[0][2][l]];
-            k[0] = prev[0];
-            for i in 1..n {
-                let (x, y) = (&self.x_top[i][l], &self.y[i]);
-                let mut u = [0.0; 3];
-                for row in 0..3 {
-                    u[row] = y[row][l]
-                        - x[3 * row] * prev[0]
-                        - x[3 * row + 1] * prev[1]
-                        - x[3 * row + 2] * prev[2];
+        let mut prev = [self.y[0][0], self.y[0][1], self.y[0][2]];
+        self.g[0] = prev[0];
+        for i in 1..n {
+            let (x, y) = (&self.x_top[i], &self.y[i]);
+            let mut u = [[0.0; L]; 3];
+            for row in 0..3 {
+                for l in 0..L {
+                    u[row][l] = y[row][l]
+                        - x[3 * row][l] * prev[0][l]
+                        - x[3 * row + 1][l] * prev[1][l]
+                        - x[3 * row + 2][l] * prev[2][l];
                 }
-                k[i] = u[0];
-                prev = u;
+            }
+            // g[i] is no longer needed: it takes k's node i.
+            self.g[i] = u[0];
+            prev = u;
+        }
+        for (l, k) in k.into_iter().enumerate() {
+            for i in 0..n {
+                k[i] = self.g[i][l];
             }
         }
         Ok(())
@@ -570,10 +626,14 @@ mod tests {
             };
             let rhs = nalgebra::Vector5::from_fn(|r, _| (r as f64 + seed as f64).cos());
             let expected = reference.solve(&rhs).unwrap();
-            let mut b: [f64; 5] = std::array::from_fn(|r| rhs[r]);
+            let mut b: [[f64; 1]; 5] = std::array::from_fn(|r| [rhs[r]]);
             lu.solve(&mut b);
             for r in 0..5 {
-                assert_eq!(b[r].to_bits(), expected[r].to_bits(), "seed {seed} row {r}");
+                assert_eq!(
+                    b[r][0].to_bits(),
+                    expected[r].to_bits(),
+                    "seed {seed} row {r}"
+                );
             }
         }
     }
