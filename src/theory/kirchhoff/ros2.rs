@@ -274,12 +274,16 @@ impl<L: StageSolver> Ros2<L> {
         const W: usize = 4;
         let mut err_max = [0.0f64; W];
         let mut y_max = [0.0f64; W];
-        for i in 0..y.len() {
-            let (k1, k2) = (self.k1[i], self.k2[i]);
-            self.y_new[i] = y[i] + h * (1.5 * k1 + 0.5 * k2);
-            let w = i % W;
-            err_max[w] = err_max[w].max((0.5 * h * (k1 + k2)).abs());
-            y_max[w] = y_max[w].max(y[i].abs()).max(self.y_new[i].abs());
+        let chunks = y
+            .chunks(W)
+            .zip(self.y_new.chunks_mut(W))
+            .zip(self.k1.chunks(W).zip(self.k2.chunks(W)));
+        for ((y, y_new), (k1, k2)) in chunks {
+            for w in 0..y.len() {
+                y_new[w] = y[w] + h * (1.5 * k1[w] + 0.5 * k2[w]);
+                err_max[w] = err_max[w].max((0.5 * h * (k1[w] + k2[w])).abs());
+                y_max[w] = y_max[w].max(y[w].abs()).max(y_new[w].abs());
+            }
         }
         let err_max = err_max.into_iter().fold(0.0f64, f64::max);
         let y_max = y_max.into_iter().fold(0.0f64, f64::max);

@@ -57,6 +57,8 @@ struct Lu5 {
 
 impl Lu5 {
     /// `None` if a pivot column is all zero (nalgebra would skip it, leaving U singular).
+    // Inlined so that it is compiled with the caller's target features (AVX2).
+    #[inline(always)]
     fn new(mut m: [[f64; 5]; 5]) -> Option<Lu5> {
         let mut pivots = [0; 5];
         for i in 0..5 {
@@ -73,7 +75,9 @@ impl Lu5 {
             if diag == 0.0 {
                 return None;
             }
-            m.swap(i, piv);
+            if piv != i {
+                m.swap(i, piv);
+            }
             let inv = 1.0 / diag;
             for r in i + 1..5 {
                 m[r][i] *= inv;
@@ -89,9 +93,12 @@ impl Lu5 {
     }
 
     /// b ← A⁻¹ b for each of the columns of b, each column by `LU::solve`'s operations.
+    #[inline(always)]
     fn solve<const M: usize>(&self, b: &mut [[f64; M]; 5]) {
         for i in 0..5 {
-            b.swap(i, self.pivots[i]);
+            if self.pivots[i] != i {
+                b.swap(i, self.pivots[i]);
+            }
         }
         for i in 0..4 {
             let coeff = b[i];
@@ -156,6 +163,7 @@ impl BandedStage {
     }
 
     /// Diagonal block D_i of node i.
+    #[inline(always)]
     fn diagonal_block(&self, i: usize, eps: f64) -> [[f64; 5]; 5] {
         let j = &self.jacobian;
         let n = j.n();
@@ -181,6 +189,7 @@ impl BandedStage {
     }
 
     /// Coupling C_i of node i to node i + 1 (i < n − 1).
+    #[inline(always)]
     fn upper_block(&self, i: usize, eps: f64) -> [[f64; 5]; 5] {
         let j = &self.jacobian;
         let h = j.d.h();
@@ -200,6 +209,7 @@ impl BandedStage {
     }
 
     /// Coupling A_i of node i to the k, ρ, δq of node i − 1 (i > 0).
+    #[inline(always)]
     fn lower_block(&self, i: usize, eps: f64) -> [[f64; 3]; 5] {
         let j = &self.jacobian;
         let h = j.d.h();
