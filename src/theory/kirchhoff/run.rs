@@ -374,9 +374,10 @@ impl Progress {
         if status != RunStatus::Buckled {
             return run;
         }
-        // Locate the 90° moment inside the last step by bisection on the Hermite head angle.
+        // Locate the 90° moment inside the last step by bisection on the Hermite head angle,
+        // which needs only the first two nodes (the interpolant is node by node).
         let k = traj.ts.len() - 1;
-        let mut buf = vec![0.0; n];
+        let mut buf = vec![0.0; n.min(2)];
         let head_at = |tq: f64, buf: &mut [f64]| {
             hermite(traj.knot(k - 1), traj.knot(k), tq, buf);
             d.head_angle(buf)
