@@ -96,15 +96,16 @@ pub fn rhs_lanes<const L: usize>(
     gamma: [f64; L],
     phi: [&[f64]; L],
     phi_t: [&mut [f64]; L],
+    active: [bool; L],
     ws: &mut LaneWorkspace<L>,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { rhs_lanes_avx2(n, gamma, phi, phi_t, ws) };
+        unsafe { rhs_lanes_avx2(n, gamma, phi, phi_t, active, ws) };
         return;
     }
-    rhs_lanes_body(n, gamma, phi, phi_t, ws);
+    rhs_lanes_body(n, gamma, phi, phi_t, active, ws);
 }
 
 /// [`rhs_lanes`] compiled for AVX2: four lanes are one vector. Vector adds, multiplies and
@@ -117,9 +118,10 @@ fn rhs_lanes_avx2<const L: usize>(
     gamma: [f64; L],
     phi: [&[f64]; L],
     phi_t: [&mut [f64]; L],
+    active: [bool; L],
     ws: &mut LaneWorkspace<L>,
 ) {
-    rhs_lanes_body(n, gamma, phi, phi_t, ws);
+    rhs_lanes_body(n, gamma, phi, phi_t, active, ws);
 }
 
 #[inline(always)]
@@ -128,6 +130,7 @@ fn rhs_lanes_body<const L: usize>(
     gamma: [f64; L],
     phi: [&[f64]; L],
     phi_t: [&mut [f64]; L],
+    active: [bool; L],
     ws: &mut LaneWorkspace<L>,
 ) {
     if n == 0 {
@@ -143,9 +146,18 @@ fn rhs_lanes_body<const L: usize>(
     for i in 0..n {
         for l in 0..L {
             ws.phi[i][l] = phi[l][i];
-            let (s, c) = phi[l][i].sin_cos();
-            ws.s[i][l] = s;
-            ws.c[i][l] = c;
+        }
+    }
+    // sin/cos are scalar library calls, a third of the kernel: an inactive lane (an empty
+    // lane of the library driver, whose result is discarded) skips them and computes on
+    // whatever its last ones were.
+    for (l, p) in phi.iter().enumerate() {
+        if active[l] {
+            for i in 0..n {
+                let (s, c) = p[i].sin_cos();
+                ws.s[i][l] = s;
+                ws.c[i][l] = c;
+            }
         }
     }
     // (1), as in `rhs`, with the end cases as row choices (mirror ghosts; the ghost
@@ -585,6 +597,7 @@ mod tests {
                 gammas,
                 std::array::from_fn(|l| &phis[l][..]),
                 [&mut o0[..], &mut o1[..], &mut o2[..], &mut o3[..]],
+                [true; 4],
                 &mut ws,
             );
             for l in 0..4 {

@@ -133,6 +133,7 @@ impl Worker {
     }
 
     fn rhs(&mut self, which: Rhs) {
+        let active = std::array::from_fn(|l| self.lanes[l].is_some());
         let mut gamma = [0.0; LANES];
         let mut phi: [&[f64]; LANES] = [&[]; LANES];
         let mut out: [Option<&mut [f64]>; LANES] = std::array::from_fn(|_| None);
@@ -161,6 +162,7 @@ impl Worker {
             gamma,
             phi,
             out.map(|o| o.expect("every lane has an output")),
+            active,
             &mut self.ws,
         );
     }
