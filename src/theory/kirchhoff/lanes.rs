@@ -23,9 +23,9 @@ use super::run::{BucklingRun, Kirchhoff, Progress, RunOptions, RunStatus, valida
 use super::stage::LaneFactors;
 use crate::theory::TheoryError;
 
-/// Runs per worker thread: four f64 lanes are one AVX2 vector. Measured on the 30-Γ library,
-/// one thread (the other core busy): 2 lanes 26.6 ms, 4 lanes 23.8 ms, 8 lanes 24.1 ms; and
-/// fewer lanes per worker keep the tail short, when lanes idle once the queue is empty.
+/// Runs per worker thread: four f64 lanes are one AVX2 vector. The 30-Γ library, medians on
+/// this 2-core machine, one thread / two: 2 lanes 26.4 / 13.6 ms, 4 lanes 22.6 / 11.9 ms,
+/// 8 lanes 24.6 / 13.1 ms (more lanes idle longer once the queue is empty).
 pub const LANES: usize = 4;
 
 /// One run in a lane: what `integrate` keeps in its locals.
