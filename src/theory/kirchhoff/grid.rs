@@ -56,6 +56,250 @@ impl Workspace {
     }
 }
 
+/// Scratch for [`rhs_lanes`]: the arrays of [`Workspace`], node-major with the lanes inside.
+#[derive(Clone, Debug)]
+pub struct LaneWorkspace<const L: usize> {
+    phi: Vec<[f64; L]>,
+    c: Vec<[f64; L]>,
+    s: Vec<[f64; L]>,
+    r: Vec<[f64; L]>,
+    q: Vec<[f64; L]>,
+    diag: Vec<[f64; L]>,
+    upper: Vec<[f64; L]>,
+    sigma: Vec<[f64; L]>,
+}
+
+impl<const L: usize> LaneWorkspace<L> {
+    pub fn new(n: usize) -> Self {
+        let z = vec![[0.0; L]; n];
+        LaneWorkspace {
+            phi: z.clone(),
+            c: z.clone(),
+            s: z.clone(),
+            r: z.clone(),
+            q: z.clone(),
+            diag: z.clone(),
+            upper: z.clone(),
+            sigma: z,
+        }
+    }
+}
+
+/// [`Discretisation::rhs`] of L states at once (same n, each lane its own Γ), written so that
+/// every lane goes through exactly the operations of `rhs` in the same order: each lane's
+/// φ_t is bit-identical to `rhs`'s (`lanes_equal_scalar_rhs` checks it). The point is speed:
+/// sweeps (2) and (3) are recurrences (a division and two products per node in the Thomas
+/// pivots), latency-bound at one node per ~25 cycles, and L independent lanes fill those
+/// cycles, where one state alone leaves the core idle.
+pub fn rhs_lanes<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    active: [bool; L],
+    ws: &mut LaneWorkspace<L>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { rhs_lanes_avx2(n, gamma, phi, phi_t, active, ws) };
+        return;
+    }
+    rhs_lanes_body(n, gamma, phi, phi_t, active, ws);
+}
+
+/// [`rhs_lanes`] compiled for AVX2: four lanes are one vector. Vector adds, multiplies and
+/// divides round exactly as the scalar ones (no FMA is enabled, and Rust never contracts), so
+/// the result is the same bit for bit; only the speed differs.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn rhs_lanes_avx2<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    active: [bool; L],
+    ws: &mut LaneWorkspace<L>,
+) {
+    rhs_lanes_body(n, gamma, phi, phi_t, active, ws);
+}
+
+#[inline(always)]
+fn rhs_lanes_body<const L: usize>(
+    n: usize,
+    gamma: [f64; L],
+    phi: [&[f64]; L],
+    phi_t: [&mut [f64]; L],
+    active: [bool; L],
+    ws: &mut LaneWorkspace<L>,
+) {
+    if n == 0 {
+        return;
+    }
+    assert!(
+        phi.iter().all(|p| p.len() == n) && phi_t.iter().all(|p| p.len() == n) && ws.c.len() == n,
+        "rhs_lanes: every lane and the workspace need n = {n} entries"
+    );
+    let k = Discretisation::new(n, 0.0);
+    let h = k.h();
+    let inv_h2 = 1.0 / (h * h);
+    for i in 0..n {
+        for l in 0..L {
+            ws.phi[i][l] = phi[l][i];
+        }
+    }
+    // sin/cos are scalar library calls, a third of the kernel: an inactive lane (an empty
+    // lane of the library driver, whose result is discarded) skips them and computes on
+    // whatever its last ones were.
+    for (l, p) in phi.iter().enumerate() {
+        if active[l] {
+            for i in 0..n {
+                let (s, c) = p[i].sin_cos();
+                ws.s[i][l] = s;
+                ws.c[i][l] = c;
+            }
+        }
+    }
+    // (1), as in `rhs`, with the end cases as row choices (mirror ghosts; the ghost
+    // g_{n+1} = g_n is node n − 1 itself). `upper` and `sigma` of node n − 1 (the node with
+    // itself) are written but never read, as in `rhs`.
+    let (mut tail_s, mut tail_c) = ([0.0; L], [0.0; L]);
+    for i in (0..n).rev() {
+        let next = (i + 1).min(n - 1);
+        let (s_i, c_i, s_next, c_next) = (ws.s[i], ws.c[i], ws.s[next], ws.c[next]);
+        let (left, p, right) = (ws.phi[i.saturating_sub(1)], ws.phi[i], ws.phi[next]);
+        // Rows are computed into locals and stored whole: the workspace's arrays could alias
+        // for all the compiler knows, and interleaved loads and stores would keep it from
+        // vectorising over the lanes.
+        let (mut r, mut upper, mut sigma) = ([0.0; L], [0.0; L], [0.0; L]);
+        for l in 0..L {
+            let int_s = h * tail_s[l] + 0.125 * h * (3.0 * s_i[l] + s_next[l]);
+            let int_c = h * tail_c[l] + 0.125 * h * (3.0 * c_i[l] + c_next[l]);
+            r[l] = (left[l] - 2.0 * p[l] + right[l]) * inv_h2
+                - gamma[l] * (c_i[l] * int_s - s_i[l] * int_c);
+            upper[l] = c_i[l] * c_next[l] + s_i[l] * s_next[l];
+            sigma[l] = s_i[l] * c_next[l] - c_i[l] * s_next[l];
+            tail_s[l] += s_i[l];
+            tail_c[l] += c_i[l];
+        }
+        (ws.r[i], ws.upper[i], ws.sigma[i]) = (r, upper, sigma);
+    }
+    // (2) right side and Thomas forward sweep; the end nodes lack a neighbour's terms, so
+    // each of the four cases is its own branch-free loop over the lanes.
+    let mut pivot = [0.0; L];
+    for i in 0..n {
+        let kd = k.k_diag(i);
+        match (i > 0, i + 1 < n) {
+            (false, false) => thomas_node::<L, false, false>(ws, i, kd, &mut pivot),
+            (false, true) => thomas_node::<L, false, true>(ws, i, kd, &mut pivot),
+            (true, false) => thomas_node::<L, true, false>(ws, i, kd, &mut pivot),
+            (true, true) => thomas_node::<L, true, true>(ws, i, kd, &mut pivot),
+        }
+    }
+    // (3) back substitution.
+    for l in 0..L {
+        ws.q[n - 1][l] *= ws.diag[n - 1][l];
+    }
+    for i in (0..n - 1).rev() {
+        let (upper, below, diag) = (ws.upper[i], ws.q[i + 1], ws.diag[i]);
+        for l in 0..L {
+            ws.q[i][l] = (ws.q[i][l] + upper[l] * below[l]) * diag[l];
+        }
+    }
+    // (4) x = (K∘Γc) r + (K∘Σ) q, into `r` (each node reads only r of its neighbours, so
+    // the result goes to `diag`, free after (3)).
+    for i in 0..n {
+        let kd = k.k_diag(i);
+        match (i > 0, i + 1 < n) {
+            (false, false) => combine_node::<L, false, false>(ws, i, kd, inv_h2),
+            (false, true) => combine_node::<L, false, true>(ws, i, kd, inv_h2),
+            (true, false) => combine_node::<L, true, false>(ws, i, kd, inv_h2),
+            (true, true) => combine_node::<L, true, true>(ws, i, kd, inv_h2),
+        }
+    }
+    for (l, out) in phi_t.into_iter().enumerate() {
+        for i in 0..n {
+            out[i] = ws.diag[i][l];
+        }
+    }
+}
+
+/// Node i of sweep (2) of [`rhs_lanes`]; `PREV`/`NEXT`: whether node i has a neighbour
+/// before / after it.
+#[inline(always)]
+fn thomas_node<const L: usize, const PREV: bool, const NEXT: bool>(
+    ws: &mut LaneWorkspace<L>,
+    i: usize,
+    kd: f64,
+    pivot: &mut [f64; L],
+) {
+    let zero = [0.0; L];
+    let (sigma_prev, r_prev, upper_prev, q_prev) = if PREV {
+        (ws.sigma[i - 1], ws.r[i - 1], ws.upper[i - 1], ws.q[i - 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let (sigma, r_next) = if NEXT {
+        (ws.sigma[i], ws.r[i + 1])
+    } else {
+        (zero, zero)
+    };
+    let mut q = [0.0; L];
+    for l in 0..L {
+        let mut b = 0.0;
+        if PREV {
+            b += sigma_prev[l] * r_prev[l];
+        }
+        if NEXT {
+            b -= sigma[l] * r_next[l];
+        }
+        let mut d = kd;
+        if PREV {
+            let m = -upper_prev[l] * pivot[l];
+            d += m * upper_prev[l];
+            b -= m * q_prev[l];
+        }
+        pivot[l] = 1.0 / d;
+        q[l] = b;
+    }
+    ws.diag[i] = *pivot;
+    ws.q[i] = q;
+}
+
+/// Node i of sweep (4) of [`rhs_lanes`], into `diag[i]`.
+#[inline(always)]
+fn combine_node<const L: usize, const PREV: bool, const NEXT: bool>(
+    ws: &mut LaneWorkspace<L>,
+    i: usize,
+    kd: f64,
+    inv_h2: f64,
+) {
+    let zero = [0.0; L];
+    let (upper_prev, r_prev, sigma_prev, q_prev) = if PREV {
+        (ws.upper[i - 1], ws.r[i - 1], ws.sigma[i - 1], ws.q[i - 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let (upper, r_next, sigma, q_next) = if NEXT {
+        (ws.upper[i], ws.r[i + 1], ws.sigma[i], ws.q[i + 1])
+    } else {
+        (zero, zero, zero, zero)
+    };
+    let r = ws.r[i];
+    let mut x = [0.0; L];
+    for l in 0..L {
+        let mut v = kd * r[l];
+        if PREV {
+            v += -upper_prev[l] * r_prev[l] + sigma_prev[l] * q_prev[l];
+        }
+        if NEXT {
+            v += -upper[l] * r_next[l] - sigma[l] * q_next[l];
+        }
+        x[l] = v * inv_h2;
+    }
+    ws.diag[i] = x;
+}
+
 impl Discretisation {
     pub fn new(n: usize, gamma: f64) -> Self {
         Discretisation { n, gamma }
@@ -326,5 +570,46 @@ mod tests {
         let mut out = vec![1.0; n];
         d.rhs(&rigid, &mut out, &mut Workspace::new(n));
         assert!(out.iter().all(|x| x.abs() < 1e-9), "{out:?}");
+    }
+    /// Every lane of `rhs_lanes` is bit-identical to the scalar `rhs` (the library's
+    /// interleaved runs rely on it), for n = 1 … 64 and different Γ per lane.
+    #[test]
+    fn lanes_equal_scalar_rhs() {
+        for &n in &[1usize, 2, 5, 64] {
+            let gammas = [35.0, 250.0, 4e3, 2.2e4];
+            let phis: Vec<Vec<f64>> = (0..4)
+                .map(|l| {
+                    (0..n)
+                        .map(|i| {
+                            let s = (i as f64 + 0.5) / n as f64;
+                            (1.0 + 0.3 * l as f64) * (3.0 * s).sin() + 0.4 * s
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut outs = vec![vec![0.0; n]; 4];
+            let mut ws = LaneWorkspace::<4>::new(n);
+            let [o0, o1, o2, o3] = &mut outs[..] else {
+                unreachable!()
+            };
+            rhs_lanes(
+                n,
+                gammas,
+                std::array::from_fn(|l| &phis[l][..]),
+                [&mut o0[..], &mut o1[..], &mut o2[..], &mut o3[..]],
+                [true; 4],
+                &mut ws,
+            );
+            for l in 0..4 {
+                let mut scalar = vec![0.0; n];
+                Discretisation::new(n, gammas[l]).rhs(
+                    &phis[l],
+                    &mut scalar,
+                    &mut Workspace::new(n),
+                );
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&outs[l]), bits(&scalar), "n={n} lane {l}");
+            }
+        }
     }
 }
