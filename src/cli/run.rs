@@ -23,6 +23,10 @@ pub enum ExecutorChoice {
 
 pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice) -> Result<i32> {
     crate::workflow::set_quiet(common.quiet);
+    // The code stamp (a `git status`, milliseconds) is only needed at the end: it runs
+    // meanwhile, on a thread of its own.
+    let root = Project::locate(common)?.root;
+    let stamp = std::thread::spawn(move || (app.stamp)(&root));
     let (project, engine, outcome) = match choice {
         ExecutorChoice::Local => execute(app, common, targets, &Local)?,
         ExecutorChoice::Slurm => {
@@ -30,7 +34,8 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
             execute(app, common, targets, &slurm)?
         }
     };
-    finish(app, &project, &engine, outcome, targets)
+    let stamp = stamp.join().unwrap_or_else(|_| (app.stamp)(&project.root));
+    finish(app, &project, &engine, outcome, targets, &stamp)
 }
 
 /// A Slurm executor that re-invokes this binary with the same workflow, cache and `--set`
@@ -82,6 +87,7 @@ pub fn finish(
     engine: &Engine,
     mut outcome: RunOutcome,
     targets: &[String],
+    stamp: &str,
 ) -> Result<i32> {
     let ran = outcome
         .record
@@ -104,7 +110,7 @@ pub fn finish(
         return Ok(if input { 2 } else { 1 });
     }
     if !targets.is_empty() {
-        engine.widen(&mut outcome)?;
+        engine.widen(&mut outcome, false)?;
     }
     let results_path = project.reports_dir.join("results.json");
     let mut files = vec![results_path.clone()];
@@ -112,12 +118,7 @@ pub fn finish(
         files.push(project.reports_dir.join("index.html"));
     }
     let cache_root = engine.cache.root();
-    let products_key = products::key(
-        &outcome,
-        &engine.cache,
-        &engine.overrides,
-        &(app.stamp)(&project.root),
-    );
+    let mut products_key = products::key(&outcome, &engine.cache, &engine.overrides, stamp);
     // also after `--force`: the entries keep their keys and content (`workflow::products`)
     if products::up_to_date(cache_root, &products_key, &files) {
         if crate::workflow::quiet() {
@@ -134,6 +135,11 @@ pub fn finish(
             results_path.display()
         );
         return Ok(0);
+    }
+    if !targets.is_empty() {
+        // the entries the products are made of, verified now that they are to be made
+        engine.widen(&mut outcome, true)?;
+        products_key = products::key(&outcome, &engine.cache, &engine.overrides, stamp);
     }
     // Written below: until both are, they are the products of no known key.
     products::forget(cache_root);

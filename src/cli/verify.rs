@@ -179,7 +179,14 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
     }
     let common = &common;
     let (project, engine, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
-    let code = finish(app, &project, &engine, outcome, &[])?;
+    let code = finish(
+        app,
+        &project,
+        &engine,
+        outcome,
+        &[],
+        &(app.stamp)(&project.root),
+    )?;
     if code != 0 {
         return Ok(code);
     }

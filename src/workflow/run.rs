@@ -46,31 +46,29 @@ impl Engine {
     }
 
     /// Widen a targeted run's outcome to the whole workflow, as far as the cache holds it: every
-    /// other instance whose entry is fresh joins (verified, as a summary), so results.json and
-    /// the report stay whole after `buckle run fig3b`; instances never computed stay absent.
-    pub fn widen(&self, outcome: &mut RunOutcome) -> Result<()> {
+    /// other instance whose entry is fresh joins, so results.json and the report stay whole
+    /// after `buckle run fig3b`; instances never computed stay absent. With `verify`, each
+    /// joins as a verified summary (an entry that fails is left out here and recomputed by the
+    /// next run that needs it); without, only its row joins — enough for the products key,
+    /// which decides whether the summaries are needed at all (`cli::run::finish`).
+    pub fn widen(&self, outcome: &mut RunOutcome, verify: bool) -> Result<()> {
         let rows = self.plan(&[])?;
+        let mut listed = BTreeSet::new();
         for r in &rows {
-            if r.state != State::Fresh
-                || outcome.artifacts.contains_key(&r.id)
-                || outcome.summaries.contains_key(&r.id)
-            {
-                continue;
-            }
-            // an entry that fails verification is left out here and recomputed by the next
-            // run that needs it
-            if let Ok(summary) = self.cache.check(&r.key) {
-                outcome.summaries.insert(r.id.clone(), summary);
+            if outcome.artifacts.contains_key(&r.id) || outcome.summaries.contains_key(&r.id) {
+                listed.insert(r.id.clone());
+            } else if r.state == State::Fresh {
+                if !verify {
+                    listed.insert(r.id.clone());
+                } else if let Ok(summary) = self.cache.check(&r.key) {
+                    outcome.summaries.insert(r.id.clone(), summary);
+                    listed.insert(r.id.clone());
+                }
             }
         }
-        let present: BTreeSet<&String> = outcome
-            .artifacts
-            .keys()
-            .chain(outcome.summaries.keys())
-            .collect();
         outcome.rows = rows
             .into_iter()
-            .filter(|r| present.contains(&r.id))
+            .filter(|r| listed.contains(&r.id))
             .collect();
         Ok(())
     }
