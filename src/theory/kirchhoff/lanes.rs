@@ -183,7 +183,12 @@ pub(crate) fn run_queue(
         for slot in w.lanes.iter_mut() {
             while slot.is_none() {
                 let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&index) = order.get(k) else { break };
+                // a `match`, not `let … else { break }`: rustfmt at other widths writes `break;`
+                // there, and code fingerprints must not follow formatting (tests/fingerprint.rs)
+                let index = match order.get(k) {
+                    Some(&index) => index,
+                    None => break,
+                };
                 match Lane::start(index, gammas[index], options) {
                     Ok(lane) => *slot = Some(lane),
                     Err(e) => done.push((index, Err(e))),
