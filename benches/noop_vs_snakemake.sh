@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Warm no-op: `buckle run` on the paper workflow (57 steps, all cached) against `snakemake -n`
-# on a 57-rule chain whose outputs all exist, side by side, best of 5 each (issue 16).
+# Warm no-op: `buckle run` on the paper workflow (all cached) against `snakemake -n` on a chain
+# of as many rules as the workflow has instances, all outputs existing, side by side, best of 5
+# each (issue 16).
 # Usage: benches/noop_vs_snakemake.sh [path/to/buckle] [path/to/snakemake]
 set -euo pipefail
 buckle=${1:-target/release/buckle}

@@ -156,9 +156,13 @@ fn full_report_has_every_panel_and_loads_in_chromium() {
     let o = buckle(dir.path(), &args);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("up to date"), "{}", stderr(&o));
-    // A run of one panel after the full run leaves the report and results.json whole (issue 17).
+    // A run of one panel after the full run leaves the report and results.json whole (issue 17)
+    // — also when it has to write them again (the report removed), from the entries it did not
+    // compute, verified then.
+    std::fs::remove_file(&html_path).expect("rm report");
     let o = buckle(dir.path(), &["run", "fig3b", "--force", "fig3b"]);
     assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("up to date"), "{}", stderr(&o));
     let after = std::fs::read_to_string(&html_path).expect("report");
     for id in PANELS {
         assert_drawn(&after, id);

@@ -48,7 +48,7 @@ fn committed_events_are_recovered_from_their_frames() {
 /// the diagonal), and the estimated ratio is 2 ± 0.3.
 #[test]
 #[ignore = "unmet (issue 15): the estimate is 1.67 against 2 ± 0.3 — the isotropic Kirchhoff \
-            model mixes η⊥ with the tail's tangential η∥ (1.82 below Γ ≈ 100, 1.3 above 250; \
+            model mixes η⊥ with the tail's tangential η∥ (median 1.82 below Γ ≈ 100, 1.1–1.4 above 250; \
             README, Known limits). Run with --ignored to measure it."]
 fn friction_anisotropy_two_is_detected() {
     let p = project();

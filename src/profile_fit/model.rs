@@ -30,7 +30,7 @@ pub struct ProfileModel {
     /// Half-resolution models for the interpolation-error estimate; empty below 3 entries.
     coarse: Vec<ProfileModel>,
     /// (ln Γ_i, u_k, contour) of every library snapshot, computed once: the grid search of
-    /// every frame visits all of them.
+    /// every frame visits all of them (empty in the coarse models, which never grid-search).
     nodes: Vec<(f64, f64, Vec<[f64; 2]>)>,
 }
 
@@ -112,18 +112,23 @@ impl ProfileModel {
                 coarse.push(ProfileModel::build(&sub, false)?);
             }
         }
-        let nodes = library
-            .entries
-            .iter()
-            .zip(&ln_gamma)
-            .flat_map(|(e, &lg)| {
-                let t90 = e.times[e.times.len() - 1];
-                e.times
-                    .iter()
-                    .zip(&e.profiles)
-                    .map(move |(t, p)| (lg, t / t90, contour_xy(p)))
-            })
-            .collect();
+        // only the full model grid-searches; the coarse ones are only minimised
+        let nodes = if with_coarse {
+            library
+                .entries
+                .iter()
+                .zip(&ln_gamma)
+                .flat_map(|(e, &lg)| {
+                    let t90 = e.times[e.times.len() - 1];
+                    e.times
+                        .iter()
+                        .zip(&e.profiles)
+                        .map(move |(t, p)| (lg, t / t90, contour_xy(p)))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(ProfileModel {
             library,
             ln_gamma,

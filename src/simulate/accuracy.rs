@@ -4,7 +4,7 @@
 //! tolerance (design notes, "Numerics discipline").
 //!
 //! The scene is figure S6's long chain (L = 1.6 L_c) scaled to `L_c = 8σ`, where the explicit
-//! runs are affordable (≈ 4·10⁵ steps per `L_c/v₀` at the stability bound), for three transits
+//! runs are affordable (≈ 3.5·10⁵ steps per `L_c/v₀` at the stability bound), for three transits
 //! `L_c/v₀` — the collision, the buckle and the return to ≈ 176° are over by then, so a fourth
 //! transit only added explicit steps to a flat tail. Explicit margins 1, 0.7 and 0.5 (the
 //! default) span the first-order error ∝ dt at a third of the cost of going down to 0.25, which

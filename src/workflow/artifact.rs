@@ -27,7 +27,8 @@ pub struct Artifact {
 /// Measurements of one computation and the run that made them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measurements {
-    /// The run (`.buckle/runs/<run_id>.json`) that computed the entry.
+    /// The run (`.buckle/runs/<run_id>.json`) that computed the entry, or last re-measured
+    /// it (`--force`).
     pub run_id: String,
     pub values: BTreeMap<String, Value>,
 }

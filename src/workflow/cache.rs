@@ -17,12 +17,12 @@
 //! leaves only a `tmp/` directory, which the next run removes. Every load verifies the
 //! checksums; a mismatch is reported and the entry discarded, never served.
 //!
-//! A run that only needs to know an entry is sound (`check`) re-hashes its files only when
-//! their stat (size, modification time, inode) differs from what `verified/<key>.json`
-//! recorded when they last hashed right, or when they were modified within a second of that
-//! hashing — git's index and its "racily clean" rule (`stat_cache`). A byte flipped in place
-//! changes the modification time, so it is still found; a no-op run no longer reads every
-//! table it does not use. `load` always hashes what it reads.
+//! A run that only needs to know an entry is sound (`check`) re-hashes its tables only when
+//! their stat differs from what `verified/<key>.json` (a `StatCache`) recorded when they last
+//! hashed right, or when they were modified within a second of that hashing (git's "racily
+//! clean" rule). A byte flipped in place moves the modification time, so it is still found;
+//! an edit that restores the modification time is not, until `load`, which always hashes
+//! what it decodes — and discards an entry that fails, so the next run recomputes it.
 
 use std::collections::BTreeMap;
 use std::fs::{self, File};
@@ -34,7 +34,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::artifact::{Artifact, Measurements, Summary};
+pub use super::files::atomic_write;
+use super::files::sync_dir;
 use super::key::{KeyParts, hash_hex};
+use super::stat_cache::StatCache;
 use crate::error::{Error, Result};
 
 /// The kind, results and notes of an entry (small; read without the record).
@@ -47,56 +50,6 @@ struct Manifest {
     key: String,
     instance: String,
     files: BTreeMap<String, String>,
-}
-
-/// A file's stat when it last hashed right (`Cache::check`).
-#[derive(Serialize, Deserialize, PartialEq, Debug)]
-struct FileStat {
-    size: u64,
-    mtime_ns: u128,
-    inode: u64,
-    hashed_ns: u128,
-}
-
-/// The file's inode (0 where there is none): part of the stat both stat checks compare.
-#[cfg(unix)]
-pub(super) fn inode(m: &fs::Metadata) -> u64 {
-    std::os::unix::fs::MetadataExt::ino(m)
-}
-#[cfg(not(unix))]
-pub(super) fn inode(_: &fs::Metadata) -> u64 {
-    0
-}
-
-/// Within this of being hashed, a modification time proves nothing (as `stat_cache`).
-const RACY_NS: u128 = 1_000_000_000;
-
-fn now_ns() -> u128 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos())
-}
-
-impl FileStat {
-    fn of(m: &fs::Metadata, hashed_ns: u128) -> Option<FileStat> {
-        let mtime_ns = m
-            .modified()
-            .ok()?
-            .duration_since(std::time::UNIX_EPOCH)
-            .ok()?
-            .as_nanos();
-        Some(FileStat {
-            size: m.len(),
-            mtime_ns,
-            inode: inode(m),
-            hashed_ns,
-        })
-    }
-
-    /// Modified within `RACY_NS` of the hashing: an edit in the same tick would look clean.
-    fn racy(&self) -> bool {
-        self.mtime_ns + RACY_NS >= self.hashed_ns
-    }
 }
 
 /// Why a cache entry could not be served.
@@ -123,13 +76,6 @@ fn write_synced(path: &Path, bytes: &[u8]) -> Result<()> {
     f.write_all(bytes)?;
     f.sync_all()?;
     Ok(())
-}
-
-fn sync_dir(path: &Path) {
-    // Directory fsync makes the rename durable; not all filesystems allow it, hence no error.
-    if let Ok(d) = File::open(path) {
-        let _ = d.sync_all();
-    }
 }
 
 fn escape_instance(instance: &str) -> String {
@@ -285,31 +231,36 @@ impl Cache {
         let bytes = self.verified(key, &manifest, SUMMARY_FILE)?;
         let summary = serde_json::from_slice(&bytes)
             .map_err(|e| LoadError::Corrupt(format!("{SUMMARY_FILE}: {e}")))?;
-        if self.known_sound(key, &manifest) {
-            return Ok(summary);
-        }
-        let hashed_ns = now_ns();
+        let mut seen = StatCache::open(self.verified_path(key));
         for (name, want) in manifest
             .files
             .iter()
             .filter(|(n, _)| n.as_str() != SUMMARY_FILE)
         {
-            // streamed: a no-op run holds no table in memory to check it
-            let path = self.entry_dir(key).join(name);
-            let mut h = blake3::Hasher::new();
-            File::open(&path)
-                .and_then(|mut f| std::io::copy(&mut f, &mut h))
-                .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
-            if &h.finalize().to_hex().to_string() != want {
-                return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
+            match seen.hash(&self.entry_dir(key).join(name)) {
+                Ok(Some(h)) if &h == want => {}
+                Ok(Some(_)) => {
+                    return Err(LoadError::Corrupt(format!("{name}: checksum mismatch")));
+                }
+                Ok(None) => return Err(LoadError::Corrupt(format!("{name}: missing"))),
+                Err(e) => return Err(LoadError::Corrupt(format!("{name}: {e}"))),
             }
         }
-        self.remember_sound(key, &manifest, hashed_ns);
+        seen.save();
         Ok(summary)
     }
 
-    /// Load and verify a whole entry.
+    /// Load and verify a whole entry; a corrupt one is discarded (never served, and the next
+    /// run that needs it recomputes it).
     pub fn load(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
+        let loaded = self.load_verified(key);
+        if let Err(LoadError::Corrupt(_)) = &loaded {
+            self.discard(key);
+        }
+        loaded
+    }
+
+    fn load_verified(&self, key: &str) -> std::result::Result<Artifact, LoadError> {
         let manifest = self.manifest(key)?;
         let summary: Summary =
             serde_json::from_slice(&self.verified(key, &manifest, SUMMARY_FILE)?)
@@ -340,56 +291,6 @@ impl Cache {
         self.root.join("verified").join(format!("{key}.json"))
     }
 
-    /// Whether every file of `manifest` (but the summary) is as it was when it last hashed to
-    /// its checksum (module doc); false when unknown.
-    fn known_sound(&self, key: &str, manifest: &Manifest) -> bool {
-        let Some(seen) = fs::read(self.verified_path(key))
-            .ok()
-            .and_then(|b| serde_json::from_slice::<BTreeMap<String, FileStat>>(&b).ok())
-        else {
-            return false;
-        };
-        manifest
-            .files
-            .keys()
-            .filter(|n| n.as_str() != SUMMARY_FILE)
-            .all(|name| {
-                seen.get(name).is_some_and(|was| {
-                    fs::metadata(self.entry_dir(key).join(name))
-                        .ok()
-                        .and_then(|m| FileStat::of(&m, was.hashed_ns))
-                        .is_some_and(|now| now == *was && !was.racy())
-                })
-            })
-    }
-
-    /// Record the stat of entry `key`'s files as hashed at `hashed_ns`. Not synced: a lost
-    /// record costs one re-hash.
-    fn remember_sound(&self, key: &str, manifest: &Manifest, hashed_ns: u128) {
-        let seen: Option<BTreeMap<String, FileStat>> = manifest
-            .files
-            .keys()
-            .filter(|n| n.as_str() != SUMMARY_FILE)
-            .map(|name| {
-                let m = fs::metadata(self.entry_dir(key).join(name)).ok()?;
-                Some((name.clone(), FileStat::of(&m, hashed_ns)?))
-            })
-            .collect();
-        let (Some(seen), Ok(dir)) = (
-            seen,
-            fs::create_dir_all(self.root.join("verified")).map(|_| self.root.join("verified")),
-        ) else {
-            return;
-        };
-        if let (Ok(bytes), Ok(mut tmp)) = (
-            serde_json::to_vec(&seen),
-            tempfile::NamedTempFile::new_in(&dir),
-        ) && tmp.write_all(&bytes).is_ok()
-        {
-            let _ = tmp.persist(self.verified_path(key));
-        }
-    }
-
     fn measurements_path(&self, key: &str) -> PathBuf {
         self.root.join("measurements").join(format!("{key}.json"))
     }
@@ -410,7 +311,9 @@ impl Cache {
     /// Store an artifact under `key`, atomically.
     pub fn store(&self, key: &str, instance: &str, artifact: &Artifact) -> Result<()> {
         if self.contains(key) {
-            return Ok(());
+            // the entry stays as it is (its bytes depend only on its key); what a forced
+            // rerun measured is new, and the products key follows it (`products`)
+            return self.store_measurements(key, artifact);
         }
         // Removed on drop if anything below fails; kept (renamed into place) on success.
         let staging = tempfile::Builder::new()
@@ -457,6 +360,10 @@ impl Cache {
         }
         fs::rename(staging.keep(), &dest)?;
         sync_dir(&self.root.join("entries"));
+        self.store_measurements(key, artifact)
+    }
+
+    fn store_measurements(&self, key: &str, artifact: &Artifact) -> Result<()> {
         if let Some(m) = &artifact.measurements {
             let bytes = serde_json::to_vec_pretty(m).map_err(|e| Error::failed(e.to_string()))?;
             atomic_write(&self.measurements_path(key), &bytes)?;
@@ -545,18 +452,6 @@ fn fault_injection_pause() {
     }
 }
 
-/// Write a file by temp + fsync + rename, so readers never see a partial file.
-pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    sync_dir(dir);
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -584,9 +479,28 @@ mod tests {
         (key, record)
     }
 
+    /// A second store under an existing key keeps the entry but takes the new measurements
+    /// (a forced accuracy step re-measures; its report must show the new timings).
+    #[test]
+    fn storing_again_keeps_the_entry_and_takes_the_new_measurements() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("cache");
+        let (key, record) = entry(&cache);
+        let before = fs::read(&record).expect("read");
+        let mut again = cache.load(&key).expect("load");
+        again.record = serde_json::json!({"x": [9.0]});
+        again.measurements = Some(Measurements {
+            run_id: "second".into(),
+            values: BTreeMap::new(),
+        });
+        cache.store(&key, "demo", &again).expect("store again");
+        assert_eq!(fs::read(&record).expect("read"), before, "entry unchanged");
+        assert_eq!(cache.measurements(&key).expect("measured").run_id, "second");
+    }
+
     /// `check` trusts an unchanged stat after one good hash (proof: a same-size edit with the
-    /// old modification time restored passes `check`), `load` still hashes and refuses it,
-    /// and an in-place edit that moves the modification time is found by `check` too.
+    /// old modification time restored passes `check`); once the modification time moves it
+    /// re-hashes and finds the edit; `load` hashes too, and discards the entry it refuses.
     #[test]
     fn check_rehashes_only_what_changed_stat() {
         let dir = tempfile::tempdir().expect("tempdir");
@@ -609,10 +523,6 @@ mod tests {
             .and_then(|f| f.set_modified(meta.modified().expect("mtime")))
             .expect("restore mtime");
         assert!(cache.check(&key).is_ok(), "same stat: trusted, not re-read");
-        assert!(
-            matches!(cache.load(&key), Err(LoadError::Corrupt(_))),
-            "load hashes what it decodes"
-        );
         File::options()
             .write(true)
             .open(&record)
@@ -622,5 +532,14 @@ mod tests {
             matches!(cache.check(&key), Err(LoadError::Corrupt(_))),
             "a new modification time is re-hashed"
         );
+        assert!(
+            matches!(cache.load(&key), Err(LoadError::Corrupt(_))),
+            "load hashes what it decodes"
+        );
+        assert!(
+            matches!(cache.check(&key), Err(LoadError::Missing)),
+            "and discards what fails, so the next run recomputes it"
+        );
+        assert!(!cache.verified_path(&key).exists());
     }
 }

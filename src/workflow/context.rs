@@ -36,9 +36,9 @@ pub type Env = Arc<dyn Any + Send + Sync>;
 /// Loads (and validates) the environment from the data folder.
 pub type EnvLoader = fn(&std::path::Path) -> Result<Env>;
 
-/// The application's environment (the validated dataset), loaded by the first step that asks
-/// for it and shared by all: a run of steps that never read the dataset (the Kirchhoff
-/// sweep, a bead-chain study) does not load it at all.
+/// The application's environment (the validated dataset), shared by all steps: loaded before
+/// the steps run when one of them declares data reads (`scheduler`), else by the first step
+/// that asks for it — a run of steps that never read the dataset does not load it at all.
 #[derive(Clone)]
 pub(crate) struct LazyEnv {
     cell: Arc<OnceLock<Result<Env>>>,

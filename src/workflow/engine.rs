@@ -62,7 +62,7 @@ pub struct Engine {
     pub cache: Cache,
     pub data_dir: PathBuf,
     /// What steps may read beyond their inputs (the validated dataset), by downcast: given,
-    /// or loaded on first need by `loader` (a run with nothing to compute never loads it).
+    /// or loaded on first need by `loader` (a run whose steps read no data never loads it).
     env: LazyEnv,
     forced: BTreeSet<usize>,
     /// `--set` overrides as applied, `STEP.PARAM` → value: inputs, so they are recorded in

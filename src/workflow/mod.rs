@@ -15,6 +15,7 @@ pub mod context;
 pub mod cputime;
 pub mod engine;
 pub mod executor;
+mod files;
 pub mod graph;
 pub mod key;
 pub mod kind;

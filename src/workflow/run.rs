@@ -79,7 +79,8 @@ impl Engine {
         for r in outcome.rows.iter().filter(|r| pending.contains_key(&r.id)) {
             let a = self.cache.load(&r.key).map_err(|e| {
                 Error::failed(format!(
-                    "cache entry of {} changed during the run: {}",
+                    "cache entry of {} failed verification ({}); it was discarded: run again \
+                     to recompute it",
                     r.id,
                     match e {
                         cache::LoadError::Missing => "it vanished".to_string(),
@@ -93,7 +94,8 @@ impl Engine {
     }
 
     /// Run what `targets` need with the given executor. Every cached entry of the closure is
-    /// verified (checksums), but only those a step that runs reads are decoded: a run with
+    /// verified (`Cache::check`: checksums, re-hashed where the stat changed), but only those a
+    /// step that runs reads are decoded (and hashed in full): a run with
     /// nothing to compute decodes nothing. Holds the cache lock throughout; the executor's jobs
     /// write entries without it (entries are keyed and renamed into place).
     pub fn run_lazy(
@@ -132,7 +134,7 @@ impl Engine {
             to_run.insert(r.index);
         };
         let mut checked = BTreeMap::new();
-        // Checksums of the fresh entries, read in parallel (the order of the results, and so
+        // The fresh entries checked, in parallel (the order of the results, and so
         // of everything after, is the plan's).
         let checks: Vec<_> = {
             use rayon::prelude::*;

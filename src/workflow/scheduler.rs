@@ -98,7 +98,21 @@ pub fn execute(
             .unwrap_or_default();
         run.priority = critical_path(engine, to_run, &durations);
     }
-    // the environment (the dataset) is loaded by the first step that reads it, if any
+    // The environment (the dataset) is loaded once, here, if a step to run declares data reads
+    // (the only way to the dataset): one error for all of them, timed outside the steps. A run
+    // of steps that read none (the Kirchhoff sweep, the bead-chain studies) never loads it.
+    let reads_data = to_run.iter().any(|&i| {
+        let inst = &engine.graph.instances[i];
+        let step = &engine.spec.steps[inst.step];
+        engine
+            .registry
+            .get(&step.kind)
+            .is_some_and(|k| !k.reads(&step.params, inst.species.as_deref()).is_empty())
+    });
+    if reads_data && let Err(e) = engine.env() {
+        run.exec.errors.push(e);
+        return run.exec;
+    }
     let env = engine.lazy_env();
     let (tx, rx) = mpsc::channel::<Done>();
     // Steps run on plain threads, at most `jobs` at once, each with a rayon pool of its own
@@ -154,8 +168,8 @@ struct Coordinator<'a> {
 const HISTORY_RUNS: usize = 20;
 
 /// For each instance of `to_run`: its weight plus the longest weighted path through the
-/// instances of `to_run` that need it, directly or not (module doc). Iterative over a
-/// topological order, so a 10⁵-step chain needs no deep recursion.
+/// instances of `to_run` that need it, directly or not (module doc). Instances are numbered
+/// in a topological order (`Graph`), so one pass from the last settles every path.
 fn critical_path(
     engine: &Engine,
     to_run: &BTreeSet<usize>,
@@ -169,48 +183,22 @@ fn critical_path(
         known.sort_by(f64::total_cmp);
         known[known.len() / 2]
     };
-    let weight = |i: usize| durations.get(&instances[i].id).copied().unwrap_or(fallback);
     let mut dependents: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-    let mut pending: BTreeMap<usize, usize> = BTreeMap::new();
     for &i in to_run {
-        let needs: Vec<usize> = instances[i]
-            .needs
-            .iter()
-            .copied()
-            .filter(|n| to_run.contains(n))
-            .collect();
-        pending.insert(i, needs.len());
-        for n in needs {
+        for &n in instances[i].needs.iter().filter(|n| to_run.contains(n)) {
             dependents.entry(n).or_default().push(i);
         }
     }
-    // Kahn's order from the sources; a path's length is settled once all dependents are.
-    let mut order = Vec::with_capacity(to_run.len());
-    let mut queue: Vec<usize> = pending
-        .iter()
-        .filter(|&(_, &k)| k == 0)
-        .map(|(&i, _)| i)
-        .collect();
-    while let Some(i) = queue.pop() {
-        order.push(i);
-        for &d in dependents.get(&i).map(Vec::as_slice).unwrap_or(&[]) {
-            if let Some(k) = pending.get_mut(&d) {
-                *k -= 1;
-                if *k == 0 {
-                    queue.push(d);
-                }
-            }
-        }
-    }
     let mut length = BTreeMap::new();
-    for &i in order.iter().rev() {
+    for &i in to_run.iter().rev() {
         let tail = dependents
             .get(&i)
             .into_iter()
             .flatten()
             .filter_map(|d| length.get(d).copied())
             .fold(0.0, f64::max);
-        length.insert(i, weight(i) + tail);
+        let weight = durations.get(&instances[i].id).copied().unwrap_or(fallback);
+        length.insert(i, weight + tail);
     }
     length
 }

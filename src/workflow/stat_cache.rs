@@ -1,4 +1,5 @@
-//! Content hashes of data files, re-hashed only when a file's stat changes — the way git's
+//! Content hashes of files (data files, products, a cache entry's tables), re-hashed only
+//! when a file's stat changes — the way git's
 //! index spares `git status` from reading every file. An entry is trusted when the file's
 //! size, modification time and inode are as recorded *and* the file had not been modified in
 //! the second before it was hashed (git's "racily clean" rule: an edit within the same
@@ -10,8 +11,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::{Deserialize, Serialize};
 
-use super::cache::{atomic_write, inode};
-use super::key::hash_hex;
+use super::files::{atomic_write, inode};
 
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 struct Entry {
@@ -72,7 +72,10 @@ impl StatCache {
             return Ok(Some(e.hash.clone()));
         }
         let hashed_ns = ns(SystemTime::now());
-        let hash = hash_hex(&std::fs::read(file)?);
+        // streamed: a cache entry's table is checked without holding it in memory
+        let mut h = blake3::Hasher::new();
+        std::io::copy(&mut std::fs::File::open(file)?, &mut h)?;
+        let hash = h.finalize().to_hex().to_string();
         self.entries.insert(
             name,
             Entry {
@@ -100,6 +103,7 @@ impl StatCache {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::workflow::key::hash_hex;
 
     #[test]
     fn an_edit_is_seen_even_within_the_same_second() {
