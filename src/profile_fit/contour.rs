@@ -106,7 +106,18 @@ pub(crate) struct PreparedFrame {
     /// The frame shows only part of the filament: `s` is absolute arclength over L.
     pub partial: bool,
     /// `model::stencil` of `s` for the vertex count of the first contour sampled.
-    stencil: OnceLock<(usize, Stencil)>,
+    stencil: StencilCache,
+}
+
+/// A cache derived from `s`: not part of what a frame is, so two frames compare equal
+/// whether or not either has sampled yet.
+#[derive(Clone, Debug, Default)]
+struct StencilCache(OnceLock<(usize, Stencil)>);
+
+impl PartialEq for StencilCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl PreparedFrame {
@@ -115,6 +126,7 @@ impl PreparedFrame {
     pub(crate) fn sample(&self, vertices: &[[f64; 2]], length: f64, out: &mut Vec<[f64; 2]>) {
         let (count, stencil) = self
             .stencil
+            .0
             .get_or_init(|| (vertices.len(), stencil(&self.s, vertices.len())));
         if *count == vertices.len() {
             sample_with(vertices, stencil, length, out);
@@ -178,7 +190,7 @@ pub(crate) fn prepare_frame(
         w,
         contour_um: acc,
         partial: partial_of.is_some(),
-        stencil: OnceLock::new(),
+        stencil: StencilCache::default(),
     })
 }
 
