@@ -491,9 +491,23 @@ impl StepKind for Stamp {
     }
 }
 
+/// A stamp its kind expects to take ten seconds (`StepKind::EXPECTED_S`).
+struct SlowStamp;
+impl StepKind for SlowStamp {
+    type Params = StampParams;
+    type Output = f64;
+    const NAME: &'static str = "slow_stamp";
+    const VERSION: u32 = 1;
+    const EXPECTED_S: f64 = 10.0;
+    fn run(p: &StampParams, ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
+        Stamp::run(p, ctx)
+    }
+}
+
 /// Critical-path order: on one job, a three-step chain declared after an independent step
-/// starts first on a first run (paths counted in steps), and the independent step starts
-/// first once the history says it takes longer than the whole chain.
+/// starts first on a first run (equal expected times: the path counts steps); the independent
+/// step starts first once the history says it takes longer than the whole chain, and on a
+/// first run when its kind expects it to.
 #[test]
 fn the_longest_remaining_path_starts_first() {
     let p = Project::new("");
@@ -541,6 +555,26 @@ fn the_longest_remaining_path_starts_first() {
     let second = engine("cache2", Some(runs)).run(&[], 1).expect("run");
     assert!(second.errors.is_empty());
     assert_eq!(order(), ["solo", "c1", "c2", "c3"]);
+
+    let slow = workflow.replacen("kind: stamp", "kind: slow_stamp", 1);
+    let mut r = Registry::default();
+    r.register::<Stamp>().register::<SlowStamp>();
+    let spec = Spec::parse("workflow.yaml", &slow, &r).expect("parse");
+    let e = Engine::new(
+        r,
+        spec,
+        &[],
+        p.path().join("cache3"),
+        p.path().join("data"),
+        Arc::new(()),
+    )
+    .expect("engine");
+    assert!(e.run(&[], 1).expect("run").errors.is_empty());
+    assert_eq!(
+        order(),
+        ["solo", "c1", "c2", "c3"],
+        "no history: the kind's hint"
+    );
 }
 
 static LOADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);

@@ -114,6 +114,8 @@ impl StepKind for BeadChainRuns {
     type Params = RunsParams;
     type Output = PaperRuns;
     const NAME: &'static str = "bead_chain_runs";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 0.5;
     const VERSION: u32 = 2;
 
     /// The chain's ranges ([`ChainParams::check`]) and 2..=10,000 `frames`.
@@ -158,6 +160,8 @@ impl StepKind for BeadChainSweep {
     type Params = SweepParams;
     type Output = ThresholdSweep;
     const NAME: &'static str = "bead_chain_sweep";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 1.0;
     const VERSION: u32 = 2;
 
     /// The chain's ranges and a length window 0.1 ≤ `from_lc` < `to_lc` ≤ 10 (in Lc; every
@@ -221,6 +225,8 @@ impl StepKind for BeadChainAccuracy {
     type Params = AccuracyParams;
     type Output = AccuracyTable;
     const NAME: &'static str = "bead_chain_accuracy";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 5.0;
     const VERSION: u32 = 3;
 
     /// Up to 16 `stability_margins` in (0, 1] (fractions of the explicit stability limit) and

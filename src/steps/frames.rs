@@ -146,6 +146,8 @@ impl StepKind for RenderFrames {
     type Params = RenderParams;
     type Output = RenderedFrames;
     const NAME: &'static str = "render_frames";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 1.0;
     const VERSION: u32 = 1;
 
     fn reads(_: &RenderParams, species: Option<&str>) -> Vec<String> {
@@ -482,6 +484,8 @@ impl StepKind for Midlines {
     type Params = MidlineParams;
     type Output = MidlineOutput;
     const NAME: &'static str = "midlines";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 1.3;
     const VERSION: u32 = 1;
 
     /// `point_spacing_um` in 0.01..=100 µm; extraction: smoothing 0..=50 px, threshold

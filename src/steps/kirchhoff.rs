@@ -337,6 +337,8 @@ impl StepKind for KirchhoffAccuracy {
     type Params = AccuracyParams;
     type Output = TheoryAccuracy;
     const NAME: &'static str = "kirchhoff_accuracy";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 0.8;
     const VERSION: u32 = 1;
 
     /// Up to 16 each of `gammas` (1..=10⁶), `ns` (8..=2048) and `rtols` (10⁻¹²..=0.5); the

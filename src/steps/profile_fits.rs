@@ -98,6 +98,8 @@ impl StepKind for ProfileFits {
     type Params = ProfileFitParams;
     type Output = ProfileFitsOutput;
     const NAME: &'static str = "profile_fits";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 2.5;
     const VERSION: u32 = 2;
 
     fn check(p: &Self::Params) -> std::result::Result<(), String> {
@@ -368,6 +370,8 @@ impl StepKind for ProfileFitAccuracy {
     type Params = AccuracyParams;
     type Output = ProfileAccuracy;
     const NAME: &'static str = "profile_fit_accuracy";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 2.0;
     const VERSION: u32 = 1;
 
     /// Up to 32 `cases`, each with 2..=200 library Γ values, 2..=1000 snapshots and 0..=1000

@@ -54,6 +54,8 @@ impl StepKind for BendingReplicates {
     type Params = ReplicateParams;
     type Output = Option<PReplicates>;
     const NAME: &'static str = "bending_p_replicates";
+    /// Measured on this repository's data, 2 cores (a cold run's run record).
+    const EXPECTED_S: f64 = 1.2;
     const VERSION: u32 = 1;
 
     /// `replicates` in 2..=20,000 (200 take about a second); `paper_p_value` a probability.

@@ -98,6 +98,10 @@ pub trait StepKind: Send + Sync + 'static {
     /// fingerprints of the modules the kind uses, see `workflow::code`); bump this only for a
     /// change those cannot see (a trait impl in a module nothing names, an external file).
     const VERSION: u32;
+    /// Rough wall seconds of one instance, the scheduler's weight for a step that has never
+    /// been timed (a first run; afterwards the measured time from the run records counts).
+    /// It orders work, nothing else: a wrong figure costs time, never a result.
+    const EXPECTED_S: f64 = 0.05;
     /// Data files (relative to the data directory) that this step reads, for the cache key.
     /// `species` is the fan-out species, if any.
     fn reads(_params: &Self::Params, _species: Option<&str>) -> Vec<String> {
@@ -166,6 +170,8 @@ pub trait DynKind: Send + Sync {
     /// Validate params given as JSON (defaults, `--set` overrides); returns the canonical form.
     fn check_params(&self, params: &Value) -> std::result::Result<Value, String>;
     fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String>;
+    /// [`StepKind::EXPECTED_S`].
+    fn expected_s(&self) -> f64;
     /// Source file → fingerprint of every library module the kind's code uses (its type's
     /// modules and their transitive imports); empty for kinds defined outside this crate.
     fn code(&self) -> BTreeMap<String, String>;
@@ -214,6 +220,10 @@ impl<K: StepKind> DynKind for Registered<K> {
         K::check(&p)?;
         serde_json::to_value(&p).map_err(|e| e.to_string())
     }
+    fn expected_s(&self) -> f64 {
+        K::EXPECTED_S
+    }
+
     fn reads(&self, params: &Value, species: Option<&str>) -> Vec<String> {
         match typed::<K>(params) {
             Ok(p) => K::reads(&p, species),

@@ -7,8 +7,8 @@
 //!
 //! Of the ready steps, the one heading the longest remaining path starts first (critical-path
 //! list scheduling, as Ninja 1.12 orders its edges from `.ninja_log`): a step's weight is its
-//! wall time when it last ran (`record::recent_durations`), the median of those for a step
-//! never timed, 1 for every step on a first run (then the path counts steps). Declaration
+//! wall time when it last ran (`record::recent_durations`), or its kind's
+//! `StepKind::EXPECTED_S` if it was never timed (a fresh clone's first run). Declaration
 //! order alone started the short, heavy accuracy studies before the long frames → midlines →
 //! profile fits chain and left one core idle at the end of a cold run (issue 16). The order
 //! changes when steps run, never what they compute.
@@ -176,12 +176,12 @@ fn critical_path(
     durations: &BTreeMap<String, f64>,
 ) -> BTreeMap<usize, f64> {
     let instances = &engine.graph.instances;
-    let fallback = if durations.is_empty() {
-        1.0
-    } else {
-        let mut known: Vec<f64> = durations.values().copied().collect();
-        known.sort_by(f64::total_cmp);
-        known[known.len() / 2]
+    let expected = |i: usize| {
+        let step = &engine.spec.steps[instances[i].step];
+        engine
+            .registry
+            .get(&step.kind)
+            .map_or(1.0, |k| k.expected_s())
     };
     let mut dependents: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     for &i in to_run {
@@ -197,7 +197,10 @@ fn critical_path(
             .flatten()
             .filter_map(|d| length.get(d).copied())
             .fold(0.0, f64::max);
-        let weight = durations.get(&instances[i].id).copied().unwrap_or(fallback);
+        let weight = durations
+            .get(&instances[i].id)
+            .copied()
+            .unwrap_or_else(|| expected(i));
         length.insert(i, weight + tail);
     }
     length
