@@ -575,7 +575,12 @@ mod tests {
     /// interleaved runs rely on it), for n = 1 … 64 and different Γ per lane.
     #[test]
     fn lanes_equal_scalar_rhs() {
-        for &n in &[1usize, 2, 5, 64] {
+        // the dispatched kernel (AVX2 where the CPU has it) and the portable body, so the path
+        // another CPU takes is checked on this one too
+        for (&n, portable) in [1usize, 2, 5, 64]
+            .iter()
+            .flat_map(|n| [(n, false), (n, true)])
+        {
             let gammas = [35.0, 250.0, 4e3, 2.2e4];
             let phis: Vec<Vec<f64>> = (0..4)
                 .map(|l| {
@@ -592,7 +597,12 @@ mod tests {
             let [o0, o1, o2, o3] = &mut outs[..] else {
                 unreachable!()
             };
-            rhs_lanes(
+            let kernel = if portable {
+                rhs_lanes_body::<4>
+            } else {
+                rhs_lanes::<4>
+            };
+            kernel(
                 n,
                 gammas,
                 std::array::from_fn(|l| &phis[l][..]),
@@ -608,7 +618,11 @@ mod tests {
                     &mut Workspace::new(n),
                 );
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&outs[l]), bits(&scalar), "n={n} lane {l}");
+                assert_eq!(
+                    bits(&outs[l]),
+                    bits(&scalar),
+                    "n={n} lane {l} portable {portable}"
+                );
             }
         }
     }

@@ -595,21 +595,25 @@ mod tests {
         for (m, st) in stages.iter().enumerate() {
             lanes.load(m, st).unwrap();
         }
-        let mut outs = vec![vec![0.0; n]; 3];
-        let [o0, o1, o2] = &mut outs[..] else {
-            unreachable!()
-        };
-        lanes
-            .solve(
-                [&gs[0][..], &gs[1][..], &gs[2][..]],
-                [&mut o0[..], &mut o1[..], &mut o2[..]],
-            )
-            .unwrap();
-        for m in 0..3 {
-            let mut k = vec![0.0; n];
-            stages[m].solve(&gs[m], &mut k).unwrap();
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&outs[m]), bits(&k), "lane {m}");
+        // the dispatched solve (AVX2 where the CPU has it) and the portable body
+        for portable in [false, true] {
+            let mut outs = vec![vec![0.0; n]; 3];
+            let [o0, o1, o2] = &mut outs[..] else {
+                unreachable!()
+            };
+            let g = [&gs[0][..], &gs[1][..], &gs[2][..]];
+            let k = [&mut o0[..], &mut o1[..], &mut o2[..]];
+            if portable {
+                lanes.solve_body(g, k).unwrap();
+            } else {
+                lanes.solve(g, k).unwrap();
+            }
+            for m in 0..3 {
+                let mut k = vec![0.0; n];
+                stages[m].solve(&gs[m], &mut k).unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&outs[m]), bits(&k), "lane {m} portable {portable}");
+            }
         }
         let unfactorised = BandedStage::new(&Discretisation::new(n, 50.0));
         assert!(lanes.load(0, &unfactorised).is_err());
