@@ -14,6 +14,15 @@ fn main() {
     println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=build");
     println!("cargo:rerun-if-changed=Cargo.lock");
+    // The binary is linked position-dependent on Linux: a PIE of this size carries ~75 000
+    // relative relocations that the loader applies (and pages it copies) on every start —
+    // 3.3 ms of `buckle --version` (2.1 ms without: `LD_DEBUG=statistics` shows the loader's
+    // 15 M cycles drop to 0.2 M), a tenth of a no-op run. The price: the executable's own image
+    // is not address-randomised (its libraries, stack and heap still are). Only the
+    // executable: the library and the test harnesses keep the defaults.
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
+        println!("cargo:rustc-link-arg-bins=-no-pie");
+    }
     let tree = match fingerprint::analyse(&crate_dir) {
         Ok(t) => t,
         Err(e) => panic!("source fingerprints: {e}"),
