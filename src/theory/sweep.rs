@@ -8,7 +8,9 @@
 
 use super::TheoryError;
 use super::critical::critical_gamma;
-use super::kirchhoff::{BucklingRun, RunOptions, RunStatus, StageMethod, buckling_run, lanes};
+use super::kirchhoff::{
+    BucklingRun, RunOptions, RunStatus, StageMethod, anisotropic_buckling_run, buckling_run, lanes,
+};
 use rayon::prelude::*;
 use std::sync::atomic::AtomicUsize;
 
@@ -127,6 +129,33 @@ pub fn profile_library(
             .map(|&g| buckling_run(g, options))
             .collect(),
     };
+    library_of(runs, gammas, options)
+}
+
+/// [`profile_library`] with tangential friction ε·η⊥ (ε = `tangential_over_transverse`;
+/// `kirchhoff::anisotropic`), one run per Γ in parallel (dense stages, ≈ 15–35 ms a run at
+/// n = 64). ε = 1 is [`profile_library`] itself, bit for bit.
+pub fn anisotropic_profile_library(
+    gammas: &[f64],
+    tangential_over_transverse: f64,
+    options: &RunOptions,
+) -> Result<ProfileLibrary, TheoryError> {
+    if tangential_over_transverse == 1.0 {
+        return profile_library(gammas, options);
+    }
+    let runs = gammas
+        .par_iter()
+        .map(|&g| anisotropic_buckling_run(g, tangential_over_transverse, options))
+        .collect();
+    library_of(runs, gammas, options)
+}
+
+/// The library of finished runs (in the order of `gammas`), or the first run's failure.
+fn library_of(
+    runs: Vec<Result<BucklingRun, TheoryError>>,
+    gammas: &[f64],
+    options: &RunOptions,
+) -> Result<ProfileLibrary, TheoryError> {
     let entries = runs
         .into_iter()
         .zip(gammas)

@@ -15,9 +15,11 @@
 //! - [`stability`]: growth rate λ(Γ) and mode of the linearised discrete equation;
 //! - [`band`]: band LU and symmetric band inertia, for the linear-mode search;
 //! - [`ros2`]: the stiff time integrator;
+//! - [`anisotropic`]: the same filament with tangential friction ε·η⊥ (dense, for fits of ε);
 //! - [`run`]: one buckling run from the linear mode to a head angle of 90°;
 //! - [`lanes`]: many runs, several per thread in lockstep, each bit-identical to [`run`]'s.
 
+pub mod anisotropic;
 pub mod band;
 pub mod grid;
 pub mod jacobian;
@@ -26,7 +28,9 @@ pub mod ros2;
 pub mod run;
 pub mod stability;
 pub mod stage;
-pub use run::{BucklingRun, RunOptions, RunStatus, StageMethod, buckling_run};
+pub use run::{
+    BucklingRun, RunOptions, RunStatus, StageMethod, anisotropic_buckling_run, buckling_run,
+};
 pub use stability::{LinearMode, linear_mode};
 
 pub use grid::Discretisation;

@@ -11,6 +11,7 @@
 //! falls below 1/10 of its start (linearly stable, Γ < Γc); `Stagnated` when neither happens
 //! within `max_steps` steps or before t = `max_time_growth_units`/λ (slow growth just above Γc).
 
+use super::anisotropic::AnisotropicKirchhoff;
 use super::grid::{Discretisation, Workspace};
 use super::ros2::{
     BandedKirchhoff, DenseFiniteDifference, OdeSystem, Ros2, StageSolver, step_factor,
@@ -409,12 +410,54 @@ impl Progress {
     }
 }
 
+/// [`buckling_run`] with tangential friction ε·η⊥ (ε = `tangential_over_transverse`; time
+/// still in units of t₀ = η⊥L⁴/B; `anisotropic.rs`). ε = 1 is `buckling_run` itself; otherwise
+/// the stages use the dense finite-difference Jacobian (the banded one is the isotropic
+/// model's) while the initial linear mode, which ε does not change, is found as `options` say.
+///
+/// ```
+/// use buckle::theory::kirchhoff::{RunOptions, anisotropic_buckling_run, buckling_run};
+/// let options = RunOptions { n: 32, ..RunOptions::default() };
+/// let iso = buckling_run(300.0, &options).unwrap();
+/// let slippery = anisotropic_buckling_run(300.0, 0.5, &options).unwrap();
+/// // a tail that slides along itself at half the friction buckles sooner
+/// assert!(slippery.times[63] < iso.times[63]);
+/// ```
+pub fn anisotropic_buckling_run(
+    gamma: f64,
+    tangential_over_transverse: f64,
+    options: &RunOptions,
+) -> Result<BucklingRun, TheoryError> {
+    if tangential_over_transverse == 1.0 {
+        return buckling_run(gamma, options);
+    }
+    validate(gamma, options)?;
+    if !(tangential_over_transverse.is_finite() && tangential_over_transverse > 0.0) {
+        return Err(TheoryError::InvalidArgument {
+            what: "anisotropic_buckling_run",
+            why: format!("friction ratio {tangential_over_transverse} must be finite and > 0"),
+        });
+    }
+    let d = Discretisation::new(options.n, gamma);
+    let sys = AnisotropicKirchhoff::new(&d, tangential_over_transverse);
+    integrate_system(d, options, DenseFiniteDifference::new(options.n), sys)
+}
+
 fn integrate<L: StageSolver>(
     d: Discretisation,
     options: &RunOptions,
     solver: L,
 ) -> Result<BucklingRun, TheoryError> {
-    let mut sys = Kirchhoff::new(&d);
+    let sys = Kirchhoff::new(&d);
+    integrate_system(d, options, solver, sys)
+}
+
+fn integrate_system<L: StageSolver, S: OdeSystem>(
+    d: Discretisation,
+    options: &RunOptions,
+    solver: L,
+    mut sys: S,
+) -> Result<BucklingRun, TheoryError> {
     let mut ros = Ros2::with_solver(d.n, options.rtol, solver);
     ros.max_jacobian_age = options.max_jacobian_age.max(1);
     let (mut progress, mut y, mut f) = Progress::start(&d, options, &mut sys)?;
