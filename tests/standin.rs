@@ -44,12 +44,11 @@ fn committed_events_are_recovered_from_their_frames() {
 }
 
 /// Findings are outputs: generated with transverse friction twice the tangential one, the
-/// profile fits' η (transverse) is twice the free-gliding f/v0 (figure 4b's relation moves off
-/// the diagonal), and the estimated ratio is 2 ± 0.3.
+/// paper's isotropic fits land between the two (figure 4b's relation moves off the diagonal,
+/// but only to ≈ 1.7), and the refits with tangential friction ε·η⊥ (`friction_ratios`,
+/// `profile_fit::anisotropy`) estimate the ratio as 2 ± 0.3 — both as η⊥·v0/f and from the
+/// shapes alone (1/ε̂) — with η⊥ recovered better than by the isotropic fit.
 #[test]
-#[ignore = "unmet (issue 15): the estimate is 1.67 against 2 ± 0.3 — the isotropic Kirchhoff \
-            model mixes η⊥ with the tail's tangential η∥ (median 1.82 below Γ ≈ 100, 1.1–1.4 above 250; \
-            README, Known limits). Run with --ignored to measure it."]
 fn friction_anisotropy_two_is_detected() {
     let p = project();
     let spec_path = p.path().join("data/synthetic.yaml");
@@ -64,21 +63,59 @@ fn friction_anisotropy_two_is_detected() {
     let o = run(
         &buckle_bin(),
         p.path(),
-        &["run", "profile_fits/oscillatoria_lutea"],
+        &[
+            "run",
+            "profile_fits/oscillatoria_lutea",
+            "--set",
+            "profile_fits.friction_ratios=[0.35, 0.5, 0.71, 1.41]",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let r = results(p.path());
     let pf = &r["species"]["oscillatoria_lutea"]["profile_fits"];
     assert!(pf["n"].as_f64().unwrap_or(0.0) >= 10.0, "{pf}");
-    let a = pf["friction_anisotropy_median"]
-        .as_f64()
-        .unwrap_or(f64::NAN);
-    assert!((a - 2.0).abs() <= 0.3, "anisotropy {a}");
-    // The friction estimates themselves: the fits' η recovers the transverse truth.
-    let e = pf["recovery"]["eta_median_abs_rel_error"]
-        .as_f64()
-        .unwrap_or(f64::NAN);
-    assert!(e < 0.15, "η error {e}");
+    let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let iso = num(&pf["friction_anisotropy_median"]);
+    assert!(
+        iso > 1.2 && iso < 1.85,
+        "isotropic estimate {iso}: the known bias moved"
+    );
+    let a = &pf["anisotropic_fit"];
+    assert!(num(&a["n"]) >= 0.9 * num(&pf["n"]), "{a}");
+    let ratio = num(&a["friction_anisotropy_median"]);
+    assert!((ratio - 2.0).abs() <= 0.3, "η⊥·v0/f {ratio}");
+    let shape = num(&a["shape_anisotropy_median"]);
+    assert!((shape - 2.0).abs() <= 0.3, "1/ε̂ {shape}");
+    let (eta_iso, eta) = (
+        num(&pf["recovery"]["eta_median_abs_rel_error"]),
+        num(&a["eta_median_abs_rel_error"]),
+    );
+    assert!(
+        eta < 0.10 && eta < eta_iso,
+        "η⊥ error {eta} (isotropic {eta_iso})"
+    );
+    assert!(num(&a["f_median_abs_rel_error"]) < 0.10, "{a}");
+}
+
+/// The control: on the committed stand-in (η⊥ = η∥) the refits find no anisotropy.
+#[test]
+fn isotropic_friction_is_not_mistaken_for_anisotropy() {
+    let p = project();
+    let o = run(
+        &buckle_bin(),
+        p.path(),
+        &[
+            "run",
+            "profile_fits/kamptonema_animale",
+            "--set",
+            "profile_fits.friction_ratios=[0.5, 0.71, 1.41]",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = results(p.path());
+    let a = &r["species"]["kamptonema_animale"]["profile_fits"]["anisotropic_fit"];
+    let ratio = a["friction_anisotropy_median"].as_f64().unwrap_or(f64::NAN);
+    assert!((ratio - 1.0).abs() < 0.15, "{a}");
 }
 
 /// A species with real images (`data/<id>/frames/`, the README's layout) is read from them: two

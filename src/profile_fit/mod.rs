@@ -9,9 +9,11 @@
 //! - [`procrustes`]: closed-form rotation/translation/reflection;
 //! - [`trim`]: the frames the theory describes (from the head's rest on, no outlier frames);
 //! - [`frame_fit`], [`global_fit`], [`event`]: per-frame fit, global fit, bootstrap, forces;
+//! - [`anisotropy`]: refits with tangential friction ε·η⊥ for the friction ratio;
 //! - [`accuracy`]: fit error against synthetic truth versus wall time.
 
 pub mod accuracy;
+pub mod anisotropy;
 pub mod contour;
 mod error;
 pub mod event;

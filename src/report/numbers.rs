@@ -390,6 +390,19 @@ impl Table<'_> {
             &k,
             ratio.map(|r| check(r, 0.75, 1.33)),
         );
+        // only when the workflow asked for the refits with tangential friction ε·η⊥
+        let ka = keys::profile_fits(id, ProfileFit::AnisotropicFrictionAnisotropyMedian);
+        if let Some(r) = self.value(&ka) {
+            self.push_with(
+                format!("Claim f/v ≈ η, refitted with η∥ ≠ η⊥: median η⊥/(f/v0), {name}"),
+                "–",
+                Some(paper.claim_friction_isotropic.as_value()),
+                Some(Value::exact(r)),
+                t.and_then(|t| t.friction_anisotropy).map(Value::exact),
+                &ka,
+                Some(check(r, 0.75, 1.33)),
+            );
+        }
         let kp = keys::profile_fits(id, ProfileFit::ActiveForceMedian);
         let centred = self
             .value(&kp)

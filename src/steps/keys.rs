@@ -98,6 +98,14 @@ pub enum ProfileFit {
     /// own B (so Γ and t₀ are scored separately, free of the species-median B).
     FMedianAbsRelError,
     EtaMedianAbsRelError,
+    /// Only with `friction_ratios` (the refits with tangential friction ε·η⊥,
+    /// `profile_fit::anisotropy`): events refitted; medians of η⊥·v0/f and of 1/ε̂ at the best
+    /// ε; synthetic data: median |f/f_true − 1| and |η⊥/η⊥,true − 1| of the refits.
+    AnisotropicN,
+    AnisotropicFrictionAnisotropyMedian,
+    AnisotropicShapeAnisotropyMedian,
+    AnisotropicFMedianAbsRelError,
+    AnisotropicEtaMedianAbsRelError,
 }
 
 impl ProfileFit {
@@ -116,6 +124,17 @@ impl ProfileFit {
             ProfileFit::T0WithinInterval => "recovery.t0_within_interval",
             ProfileFit::FMedianAbsRelError => "recovery.f_median_abs_rel_error",
             ProfileFit::EtaMedianAbsRelError => "recovery.eta_median_abs_rel_error",
+            ProfileFit::AnisotropicN => "anisotropic_fit.n",
+            ProfileFit::AnisotropicFrictionAnisotropyMedian => {
+                "anisotropic_fit.friction_anisotropy_median"
+            }
+            ProfileFit::AnisotropicShapeAnisotropyMedian => {
+                "anisotropic_fit.shape_anisotropy_median"
+            }
+            ProfileFit::AnisotropicFMedianAbsRelError => "anisotropic_fit.f_median_abs_rel_error",
+            ProfileFit::AnisotropicEtaMedianAbsRelError => {
+                "anisotropic_fit.eta_median_abs_rel_error"
+            }
         }
     }
 }

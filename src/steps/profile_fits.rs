@@ -23,10 +23,12 @@ use super::measure;
 use crate::dataset::load::BUCKLING_FILE;
 use crate::error::{Error, Result};
 use crate::profile_fit::accuracy::{AccuracyCase, AccuracyRow, AccuracySetup, accuracy_table};
+use crate::profile_fit::anisotropy::{FrictionRatioFit, fit_friction_ratio};
 use crate::profile_fit::{EventFit, EventInput, FitOptions, ProfileModel, fit_events};
 use crate::stats::quantile;
 use crate::synth::EVENTS_TRUTH_FILE;
 use crate::synth::events::TrackedEvents;
+use crate::theory::sweep::{ProfileLibrary, anisotropic_profile_library};
 use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -38,6 +40,12 @@ pub struct ProfileFitParams {
     /// Refits on random subsets of frames (the paper's "very coarse bootstrapping": 20).
     #[serde(default = "default_bootstrap")]
     pub bootstrap: usize,
+    /// Tangential/transverse friction ratios ε = η∥/η⊥ to refit every event with besides the
+    /// paper's ε = 1 (`profile_fit::anisotropy`; e.g. [0.35, 0.5, 0.71, 1.41]); empty (the
+    /// default): the paper's isotropic analysis only. Each ε costs a library (30 dense runs,
+    /// ≈ 0.3 s on 2 cores) and a fit of every event.
+    #[serde(default)]
+    pub friction_ratios: Vec<f64>,
 }
 
 fn default_bootstrap() -> usize {
@@ -91,6 +99,10 @@ pub struct ProfileFitsOutput {
     /// Median over events of η_fit/(f_fit/v0).
     pub friction_anisotropy_median: Option<f64>,
     pub recovery: Option<Recovery>,
+    /// The refits with tangential friction ε·η⊥ (only with `friction_ratios`), per event in
+    /// the order of `fits` (None: that refit failed).
+    #[serde(default)]
+    pub anisotropic: Vec<Option<FrictionRatioFit>>,
     pub skipped: bool,
 }
 
@@ -104,7 +116,12 @@ impl StepKind for ProfileFits {
 
     fn check(p: &Self::Params) -> std::result::Result<(), String> {
         // each refit is a full profile fit of every event: a thousand take hours already
-        bounded("bootstrap", p.bootstrap, 1..=1_000)
+        bounded("bootstrap", p.bootstrap, 1..=1_000)?;
+        bounded("friction_ratios (count)", p.friction_ratios.len(), 0..=8)?;
+        for (k, &e) in p.friction_ratios.iter().enumerate() {
+            bounded(&format!("friction_ratios[{k}]"), e, 0.1..=10.0)?;
+        }
+        Ok(())
     }
 
     fn reads(_: &ProfileFitParams, species: Option<&str>) -> Vec<String> {
@@ -136,6 +153,7 @@ impl StepKind for ProfileFits {
             trimmed: TrimSummary::default(),
             friction_anisotropy_median: None,
             recovery: None,
+            anisotropic: vec![],
             skipped: contours.events.is_empty(),
         };
         let key = |k| keys::profile_fits(&sp, k);
@@ -197,6 +215,21 @@ impl StepKind for ProfileFits {
             .collect();
         out.friction_anisotropy_median = quantile::median("anisotropy", &ratios).ok();
         out.recovery = recovery(ctx, &sp, &out.fits)?;
+        let anisotropic = if p.friction_ratios.is_empty() {
+            None
+        } else {
+            let refits = refit_anisotropic(
+                &p.friction_ratios,
+                &library,
+                &model,
+                &inputs,
+                &out,
+                &options,
+                seed,
+            )?;
+            out.anisotropic = refits;
+            Some(anisotropic_summary(ctx, &sp, &out)?)
+        };
         let fs: Vec<f64> = out
             .fits
             .iter()
@@ -225,6 +258,32 @@ impl StepKind for ProfileFits {
         }
         if let Some(a) = out.friction_anisotropy_median {
             step = step.result(key(ProfileFit::FrictionAnisotropyMedian), a);
+        }
+        if let Some(a) = &anisotropic {
+            step = step
+                .result(key(ProfileFit::AnisotropicN), a.n)
+                .result(
+                    key(ProfileFit::AnisotropicFrictionAnisotropyMedian),
+                    a.ratio_median,
+                )
+                .result(
+                    key(ProfileFit::AnisotropicShapeAnisotropyMedian),
+                    a.shape_median,
+                );
+            if let Some((f_err, eta_err)) = a.errors {
+                step = step
+                    .result(key(ProfileFit::AnisotropicFMedianAbsRelError), f_err)
+                    .result(key(ProfileFit::AnisotropicEtaMedianAbsRelError), eta_err);
+            }
+            step = step.note(format!(
+                "profile fits {sp}, refitted with tangential friction ε·η⊥ (ε = {:?} and 1): {} of {} events; transverse/tangential friction η⊥·v0/f median {:.3}, 1/ε̂ median {:.3}; {} at an end of the ε grid",
+                p.friction_ratios,
+                a.n,
+                out.fits.len(),
+                a.ratio_median,
+                a.shape_median,
+                a.at_edge
+            ));
         }
         if let Some(r) = &out.recovery {
             step = step
@@ -257,6 +316,110 @@ impl StepKind for ProfileFits {
         }
         Ok(step)
     }
+}
+
+/// The refits of every fitted event with the libraries at each ε of `ratios` and at 1 (the
+/// given model), in parallel over events; a refit that fails is None (the isotropic fit stands).
+fn refit_anisotropic(
+    ratios: &[f64],
+    library: &ProfileLibrary,
+    model: &ProfileModel,
+    inputs: &[(EventInput, f64)],
+    out: &ProfileFitsOutput,
+    options: &FitOptions,
+    seed: u64,
+) -> Result<Vec<Option<FrictionRatioFit>>> {
+    use rand::SeedableRng;
+    use rayon::prelude::*;
+    let gammas: Vec<f64> = library.entries.iter().map(|e| e.gamma).collect();
+    let mut eps: Vec<f64> = ratios.iter().copied().chain([1.0]).collect();
+    eps.sort_by(f64::total_cmp);
+    eps.dedup();
+    let models = eps
+        .iter()
+        .map(|&e| {
+            if e == 1.0 {
+                return Ok((e, model.clone()));
+            }
+            let lib = anisotropic_profile_library(&gammas, e, &library.options)
+                .map_err(|err| Error::failed(format!("library at ε = {e}: {err}")))?;
+            let m = ProfileModel::new(&lib).map_err(|err| Error::failed(err.to_string()))?;
+            Ok((e, m))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(out
+        .fits
+        .par_iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let (input, _) = inputs
+                .iter()
+                .find(|(i, _)| i.contours.event == f.fit.event)?;
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(k as u64);
+            fit_friction_ratio(&models, &f.fit, &input.contours, options, &mut rng).ok()
+        })
+        .collect())
+}
+
+/// What the refits say about a species: medians, and recovery where there is a truth.
+struct AnisotropicSummary {
+    n: usize,
+    /// Median of η⊥·v0/f = t₀v0/(ΓL) at the best ε (B cancels).
+    ratio_median: f64,
+    /// Median of 1/ε̂.
+    shape_median: f64,
+    at_edge: usize,
+    /// Synthetic data: median |Γ/Γ_true − 1|, |t₀/t₀_true − 1| (as `recovery`).
+    errors: Option<(f64, f64)>,
+}
+
+fn anisotropic_summary(
+    ctx: &StepContext,
+    sp: &str,
+    out: &ProfileFitsOutput,
+) -> Result<AnisotropicSummary> {
+    let pairs: Vec<(&FittedEvent, &FrictionRatioFit)> = out
+        .fits
+        .iter()
+        .zip(&out.anisotropic)
+        .filter_map(|(f, a)| a.as_ref().map(|a| (f, a)))
+        .collect();
+    let ratios: Vec<f64> = pairs
+        .iter()
+        .map(|(f, a)| a.t0_s * f.velocity_um_s / (a.gamma * f.fit.length_um))
+        .collect();
+    let shapes: Vec<f64> = pairs
+        .iter()
+        .map(|(_, a)| 1.0 / a.tangential_over_transverse)
+        .collect();
+    let truth = data::read_json::<TrackedEvents>(ctx, &format!("{sp}/{EVENTS_TRUTH_FILE}"))?;
+    let errors = match truth {
+        None => None,
+        Some(truth) => {
+            let (mut f_err, mut eta_err) = (Vec::new(), Vec::new());
+            for (f, a) in &pairs {
+                if let Some(t) = truth.events.iter().find(|t| t.event == f.fit.event) {
+                    f_err.push((a.gamma / t.gamma - 1.0).abs());
+                    eta_err.push((a.t0_s / t.t0_s - 1.0).abs());
+                }
+            }
+            match (
+                quantile::median("f error", &f_err),
+                quantile::median("eta error", &eta_err),
+            ) {
+                (Ok(f), Ok(e)) => Some((f, e)),
+                _ => None,
+            }
+        }
+    };
+    Ok(AnisotropicSummary {
+        n: pairs.len(),
+        ratio_median: quantile::median("anisotropy", &ratios).map_err(stats)?,
+        shape_median: quantile::median("shape anisotropy", &shapes).map_err(stats)?,
+        at_edge: pairs.iter().filter(|(_, a)| a.at_grid_edge).count(),
+        errors,
+    })
 }
 
 fn stats(e: crate::stats::StatsError) -> Error {
