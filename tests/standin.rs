@@ -116,6 +116,8 @@ fn isotropic_friction_is_not_mistaken_for_anisotropy() {
     let a = &r["species"]["kamptonema_animale"]["profile_fits"]["anisotropic_fit"];
     let ratio = a["friction_anisotropy_median"].as_f64().unwrap_or(f64::NAN);
     assert!((ratio - 1.0).abs() < 0.15, "{a}");
+    let shape = a["shape_anisotropy_median"].as_f64().unwrap_or(f64::NAN);
+    assert!((shape - 1.0).abs() < 0.2, "{a}");
 }
 
 /// A species with real images (`data/<id>/frames/`, the README's layout) is read from them: two
@@ -204,4 +206,24 @@ fn a_species_with_frames_is_read_from_them() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("checksum mismatch"), "{}", stderr(&o));
+}
+
+/// Refits need something to compare ε = 1 with: `friction_ratios = [1]` is refused up front
+/// (exit 2, naming the parameter), as is a ratio outside [0.1, 10].
+#[test]
+fn friction_ratios_are_checked() {
+    let p = project();
+    for (value, says) in [
+        ("[1.0]", "other than 1"),
+        ("[0.5, 40]", "friction_ratios[1]"),
+    ] {
+        let set = format!("profile_fits.friction_ratios={value}");
+        let o = run(
+            &buckle_bin(),
+            p.path(),
+            &["run", "profile_fits/kamptonema_animale", "--set", &set],
+        );
+        assert_eq!(o.status.code(), Some(2), "{value}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{value}: {}", stderr(&o));
+    }
 }

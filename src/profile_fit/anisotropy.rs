@@ -7,10 +7,13 @@
 //! ratio the paper asks about (figure 4b) is η⊥ against the free-gliding f/v₀ = η∥; with the
 //! ε of best fit, η⊥·v₀/f estimates it, and 1/ε estimates it from the shapes alone.
 //!
-//! How: every library is fitted on the frames the isotropic fit kept (so the residuals compare
-//! like with like), without bootstrap; the residual against ln ε is interpolated by the parabola
-//! through the best grid point and its neighbours (the vertex, kept inside them), and ln η⊥,
-//! ln f linearly in ln ε between the grid fits around it.
+//! How: every library is fitted, without bootstrap, on the same points — the frames the
+//! isotropic fit kept, their spikes removed (a test that needs no model), no model-based point
+//! outliers, and the isotropic fit's handedness — so the residuals compare like with like; the
+//! residual against ln ε is interpolated by the parabola through the best grid point and its
+//! neighbours (the vertex, kept inside them), and ln η⊥, ln f linearly in ln ε between the
+//! grid fits around it. A library whose fit fails is left out (and named); at least two must
+//! remain.
 //!
 //! ```
 //! use buckle::profile_fit::anisotropy::best_ratio;
@@ -71,7 +74,7 @@ pub fn best_ratio(points: &[(f64, f64)]) -> (f64, bool) {
 
 /// Refits `fit`'s event (its kept frames of `contours`) with each `(ε, model)` of `models`
 /// (sorted by ε, ε = 1 included for the comparison to be fair) and interpolates as the module
-/// doc says.
+/// doc says. Also returns the ε whose fit failed, with the reason.
 #[allow(non_snake_case)]
 pub fn fit_friction_ratio(
     models: &[(f64, ProfileModel)],
@@ -79,7 +82,7 @@ pub fn fit_friction_ratio(
     contours: &EventContours,
     options: &FitOptions,
     rng: &mut ChaCha8Rng,
-) -> Result<FrictionRatioFit, ProfileFitError> {
+) -> Result<(FrictionRatioFit, Vec<(f64, String)>), ProfileFitError> {
     let kept: Vec<u32> = fit.frames.iter().map(|f| f.frame).collect();
     let frames = EventContours {
         event: contours.event.clone(),
@@ -90,47 +93,62 @@ pub fn fit_friction_ratio(
             .cloned()
             .collect(),
     };
-    let plain = FitOptions {
+    let same_points = FitOptions {
         bootstrap_replicates: 0,
         trim_frames: false,
+        model_outliers: false,
+        mirrored: Some(fit.alignment.mirrored),
         ..options.clone()
     };
-    let fits: Vec<(f64, EventFit)> = models
-        .iter()
-        .map(|(eps, model)| {
-            fit_event(
-                model,
-                &frames,
-                fit.length_um,
-                fit.bending_modulus_Jm,
-                &plain,
-                rng,
-            )
-            .map(|f| (*eps, f))
-        })
-        .collect::<Result<_, _>>()?;
+    let mut fits: Vec<(f64, EventFit)> = Vec::with_capacity(models.len());
+    let mut failed = Vec::new();
+    for (eps, model) in models {
+        match fit_event(
+            model,
+            &frames,
+            fit.length_um,
+            fit.bending_modulus_Jm,
+            &same_points,
+            rng,
+        ) {
+            Ok(f) => fits.push((*eps, f)),
+            Err(e) => failed.push((*eps, e.to_string())),
+        }
+    }
+    if fits.len() < 2 {
+        return Err(ProfileFitError::FitFailed {
+            event: contours.event.clone(),
+            why: format!(
+                "friction-ratio refits: {} of {} libraries fitted, at least 2 needed ({failed:?})",
+                fits.len(),
+                models.len()
+            ),
+        });
+    }
     let points: Vec<(f64, f64)> = fits.iter().map(|(e, f)| (e.ln(), f.residual_um2)).collect();
     let (ln_eps, at_grid_edge) = best_ratio(&points);
-    // the grid fits around ln ε̂, and the weight of the upper one
+    // the grid fits around ln ε̂ (points.len() ≥ 2), and the weight of the upper one
     let upper = points
         .iter()
         .position(|p| p.0 >= ln_eps)
         .unwrap_or(points.len() - 1)
-        .max(1)
-        .min(points.len() - 1);
-    let (a, b) = (&fits[upper - 1], &fits[upper]);
+        .clamp(1, points.len() - 1);
+    let (a, b) = (&fits[upper - 1].1, &fits[upper].1);
     let w =
         ((ln_eps - points[upper - 1].0) / (points[upper].0 - points[upper - 1].0)).clamp(0.0, 1.0);
     let blend = |x: f64, y: f64| ((1.0 - w) * x.ln() + w * y.ln()).exp();
-    Ok(FrictionRatioFit {
-        tangential_over_transverse: ln_eps.exp(),
-        transverse_friction_nNs_per_um2: blend(a.1.friction_nNs_per_um2, b.1.friction_nNs_per_um2),
-        active_force_nN_per_um: blend(a.1.active_force_nN_per_um, b.1.active_force_nN_per_um),
-        gamma: blend(a.1.gamma, b.1.gamma),
-        t0_s: blend(a.1.t0_s, b.1.t0_s),
-        residuals_um2: fits.iter().map(|(e, f)| (*e, f.residual_um2)).collect(),
-        at_grid_edge,
-    })
+    Ok((
+        FrictionRatioFit {
+            tangential_over_transverse: ln_eps.exp(),
+            transverse_friction_nNs_per_um2: blend(a.friction_nNs_per_um2, b.friction_nNs_per_um2),
+            active_force_nN_per_um: blend(a.active_force_nN_per_um, b.active_force_nN_per_um),
+            gamma: blend(a.gamma, b.gamma),
+            t0_s: blend(a.t0_s, b.t0_s),
+            residuals_um2: fits.iter().map(|(e, f)| (*e, f.residual_um2)).collect(),
+            at_grid_edge,
+        },
+        failed,
+    ))
 }
 
 #[cfg(test)]

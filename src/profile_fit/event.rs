@@ -53,6 +53,14 @@ pub struct FitOptions {
     /// Trim frames before the head's rest, isolated jumps and residual outliers (`trim`).
     #[serde(default = "yes")]
     pub trim_frames: bool,
+    /// Drop points far from the fitted model (`frame_fit::outliers`); the refits of
+    /// `anisotropy` turn it off so that every library is scored on the same points.
+    #[serde(default = "yes")]
+    pub model_outliers: bool,
+    /// The contours' handedness if known (`anisotropy` passes the isotropic fit's); None:
+    /// chosen by the grid search.
+    #[serde(default)]
+    pub mirrored: Option<bool>,
 }
 
 fn yes() -> bool {
@@ -71,6 +79,8 @@ impl Default for FitOptions {
             global_iters: 600,
             interval_z: 1.96,
             trim_frames: true,
+            model_outliers: true,
+            mirrored: None,
         }
     }
 }
@@ -320,7 +330,7 @@ fn fit_frames(
         .map(|f| grid_search(model, f, length_um))
         .collect();
     let total = |h: usize| grids.iter().map(|g| g[h].2).sum::<f64>();
-    let mirrored = total(1) < total(0);
+    let mirrored = options.mirrored.unwrap_or(total(1) < total(0));
     let h = usize::from(mirrored);
     let mut fits = Vec::with_capacity(prepared.len());
     let mut n_outliers = 0;
@@ -336,15 +346,19 @@ fn fit_frames(
             options.frame_iters,
         )?;
         let lg = fit.gamma.ln();
-        let d = point_distances(
-            model,
-            &prepared[k],
-            length_um,
-            lg,
-            fit.time_fraction,
-            &fit.alignment,
-        )?;
-        let bad = outliers(&d, options.outlier_sigmas, length_um);
+        let bad = if options.model_outliers {
+            let d = point_distances(
+                model,
+                &prepared[k],
+                length_um,
+                lg,
+                fit.time_fraction,
+                &fit.alignment,
+            )?;
+            outliers(&d, options.outlier_sigmas, length_um)
+        } else {
+            Vec::new()
+        };
         if !bad.is_empty() {
             let mut keep = masks[k].clone();
             for j in &bad {

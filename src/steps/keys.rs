@@ -106,6 +106,8 @@ pub enum ProfileFit {
     AnisotropicShapeAnisotropyMedian,
     AnisotropicFMedianAbsRelError,
     AnisotropicEtaMedianAbsRelError,
+    /// Refits whose best ε is an end of the grid (the best fit may lie beyond it).
+    AnisotropicAtGridEdge,
 }
 
 impl ProfileFit {
@@ -135,6 +137,7 @@ impl ProfileFit {
             ProfileFit::AnisotropicEtaMedianAbsRelError => {
                 "anisotropic_fit.eta_median_abs_rel_error"
             }
+            ProfileFit::AnisotropicAtGridEdge => "anisotropic_fit.n_at_grid_edge",
         }
     }
 }

@@ -121,6 +121,10 @@ impl StepKind for ProfileFits {
         for (k, &e) in p.friction_ratios.iter().enumerate() {
             bounded(&format!("friction_ratios[{k}]"), e, 0.1..=10.0)?;
         }
+        if !p.friction_ratios.is_empty() && p.friction_ratios.iter().all(|&e| e == 1.0) {
+            // ε = 1 is always fitted: there would be nothing to compare it with
+            return Err("friction_ratios needs at least one ratio other than 1".into());
+        }
         Ok(())
     }
 
@@ -215,10 +219,11 @@ impl StepKind for ProfileFits {
             .collect();
         out.friction_anisotropy_median = quantile::median("anisotropy", &ratios).ok();
         out.recovery = recovery(ctx, &sp, &out.fits)?;
+        let mut refit_notes = Vec::new();
         let anisotropic = if p.friction_ratios.is_empty() {
             None
         } else {
-            let refits = refit_anisotropic(
+            let (refits, notes) = refit_anisotropic(
                 &p.friction_ratios,
                 &library,
                 &model,
@@ -226,9 +231,10 @@ impl StepKind for ProfileFits {
                 &out,
                 &options,
                 seed,
-            )?;
+            );
             out.anisotropic = refits;
-            Some(anisotropic_summary(ctx, &sp, &out)?)
+            refit_notes = notes;
+            anisotropic_summary(ctx, &sp, &out)?
         };
         let fs: Vec<f64> = out
             .fits
@@ -275,15 +281,24 @@ impl StepKind for ProfileFits {
                     .result(key(ProfileFit::AnisotropicFMedianAbsRelError), f_err)
                     .result(key(ProfileFit::AnisotropicEtaMedianAbsRelError), eta_err);
             }
+            step = step
+                .result(key(ProfileFit::AnisotropicAtGridEdge), a.at_edge)
+                .note(format!(
+                    "profile fits {sp}, refitted with tangential friction ε·η⊥ (ε = {:?} and 1): {} of {} events; transverse/tangential friction η⊥·v0/f median {:.3}, 1/ε̂ median {:.3}; {} at an end of the ε grid",
+                    p.friction_ratios,
+                    a.n,
+                    out.fits.len(),
+                    a.ratio_median,
+                    a.shape_median,
+                    a.at_edge
+                ));
+        } else if !p.friction_ratios.is_empty() {
             step = step.note(format!(
-                "profile fits {sp}, refitted with tangential friction ε·η⊥ (ε = {:?} and 1): {} of {} events; transverse/tangential friction η⊥·v0/f median {:.3}, 1/ε̂ median {:.3}; {} at an end of the ε grid",
-                p.friction_ratios,
-                a.n,
-                out.fits.len(),
-                a.ratio_median,
-                a.shape_median,
-                a.at_edge
+                "profile fits {sp}: no event could be refitted with tangential friction ε·η⊥"
             ));
+        }
+        for n in refit_notes {
+            step = step.note(format!("profile fits {sp}: {n}"));
         }
         if let Some(r) = &out.recovery {
             step = step
@@ -319,7 +334,9 @@ impl StepKind for ProfileFits {
 }
 
 /// The refits of every fitted event with the libraries at each ε of `ratios` and at 1 (the
-/// given model), in parallel over events; a refit that fails is None (the isotropic fit stands).
+/// given model), in parallel over events, and what went wrong: a library that cannot be built
+/// (a run that does not reach 90°) is left out, an event whose refit fails keeps only its
+/// isotropic fit (None); each is said in a note.
 fn refit_anisotropic(
     ratios: &[f64],
     library: &ProfileLibrary,
@@ -328,38 +345,57 @@ fn refit_anisotropic(
     out: &ProfileFitsOutput,
     options: &FitOptions,
     seed: u64,
-) -> Result<Vec<Option<FrictionRatioFit>>> {
+) -> (Vec<Option<FrictionRatioFit>>, Vec<String>) {
     use rand::SeedableRng;
     use rayon::prelude::*;
     let gammas: Vec<f64> = library.entries.iter().map(|e| e.gamma).collect();
     let mut eps: Vec<f64> = ratios.iter().copied().chain([1.0]).collect();
     eps.sort_by(f64::total_cmp);
     eps.dedup();
-    let models = eps
-        .iter()
-        .map(|&e| {
-            if e == 1.0 {
-                return Ok((e, model.clone()));
-            }
-            let lib = anisotropic_profile_library(&gammas, e, &library.options)
-                .map_err(|err| Error::failed(format!("library at ε = {e}: {err}")))?;
-            let m = ProfileModel::new(&lib).map_err(|err| Error::failed(err.to_string()))?;
-            Ok((e, m))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(out
+    let mut notes = Vec::new();
+    let mut models = Vec::with_capacity(eps.len());
+    for e in eps {
+        if e == 1.0 {
+            models.push((e, model.clone()));
+            continue;
+        }
+        let built = anisotropic_profile_library(&gammas, e, &library.options)
+            .map_err(|err| err.to_string())
+            .and_then(|lib| ProfileModel::new(&lib).map_err(|err| err.to_string()));
+        match built {
+            Ok(m) => models.push((e, m)),
+            Err(why) => notes.push(format!("no library at ε = {e}, left out: {why}")),
+        }
+    }
+    let refits: Vec<(Option<FrictionRatioFit>, Vec<String>)> = out
         .fits
         .par_iter()
         .enumerate()
         .map(|(k, f)| {
-            let (input, _) = inputs
-                .iter()
-                .find(|(i, _)| i.contours.event == f.fit.event)?;
+            let ev = &f.fit.event;
+            let Some((input, _)) = inputs.iter().find(|(i, _)| &i.contours.event == ev) else {
+                return (None, vec![format!("{ev}: no contours to refit")]);
+            };
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(k as u64);
-            fit_friction_ratio(&models, &f.fit, &input.contours, options, &mut rng).ok()
+            match fit_friction_ratio(&models, &f.fit, &input.contours, options, &mut rng) {
+                Ok((fit, failed)) => (
+                    Some(fit),
+                    failed
+                        .into_iter()
+                        .map(|(e, why)| format!("{ev}: refit at ε = {e} failed: {why}"))
+                        .collect(),
+                ),
+                Err(e) => (None, vec![format!("{ev}: not refitted: {e}")]),
+            }
         })
-        .collect())
+        .collect();
+    let mut fits = Vec::with_capacity(refits.len());
+    for (fit, n) in refits {
+        fits.push(fit);
+        notes.extend(n);
+    }
+    (fits, notes)
 }
 
 /// What the refits say about a species: medians, and recovery where there is a truth.
@@ -374,17 +410,21 @@ struct AnisotropicSummary {
     errors: Option<(f64, f64)>,
 }
 
+/// None when no event was refitted.
 fn anisotropic_summary(
     ctx: &StepContext,
     sp: &str,
     out: &ProfileFitsOutput,
-) -> Result<AnisotropicSummary> {
+) -> Result<Option<AnisotropicSummary>> {
     let pairs: Vec<(&FittedEvent, &FrictionRatioFit)> = out
         .fits
         .iter()
         .zip(&out.anisotropic)
         .filter_map(|(f, a)| a.as_ref().map(|a| (f, a)))
         .collect();
+    if pairs.is_empty() {
+        return Ok(None);
+    }
     let ratios: Vec<f64> = pairs
         .iter()
         .map(|(f, a)| a.t0_s * f.velocity_um_s / (a.gamma * f.fit.length_um))
@@ -413,13 +453,13 @@ fn anisotropic_summary(
             }
         }
     };
-    Ok(AnisotropicSummary {
+    Ok(Some(AnisotropicSummary {
         n: pairs.len(),
         ratio_median: quantile::median("anisotropy", &ratios).map_err(stats)?,
         shape_median: quantile::median("shape anisotropy", &shapes).map_err(stats)?,
         at_edge: pairs.iter().filter(|(_, a)| a.at_grid_edge).count(),
         errors,
-    })
+    }))
 }
 
 fn stats(e: crate::stats::StatsError) -> Error {

@@ -16,9 +16,11 @@
 //!
 //! P(s,s') = ∫_{max}^1 sin(φ_k−φ_s) sin(φ_k−φ_{s'}) ds_k, on the grid P_ij = h² Σ_{k>max(i,j)}
 //! sin(φ_k−φ_i) sin(φ_k−φ_j) (the cell k = max(i,j) contributes sin 0 = 0). So G^ε = G − (1−ε)P
-//! with the isotropic G of `grid.rs`; P is positive semi-definite with G − P ⪰ 0 (it is the
-//! part of the dissipation carried by tangential motion), so G^ε is positive definite for
-//! every ε > 0 and a Cholesky factorisation solves it. About the straight filament P = 0: the
+//! with the isotropic G of `grid.rs`. G^ε is positive definite for every ε > 0, so a Cholesky
+//! factorisation solves it. With w_k = (1[k>i] sin(φ_k−φ_i))_i, v_k = (1[k>i] cos(φ_k−φ_i))_i,
+//! c = cos φ, s = sin φ, and h·u_max(i,j) = h²(#{k > max(i,j)} + ½):
+//! P = h² Σ_k w_k w_kᵀ ⪰ 0 and G − P = h² Σ_k v_k v_kᵀ + ½h²(ccᵀ + ssᵀ) ⪰ 0, while G itself is
+//! positive definite; so G^ε = εG + (1−ε)(G − P) (ε ≤ 1) and G + (ε−1)P (ε ≥ 1) are too. About the straight filament P = 0: the
 //! linear modes and growth rates are those of the isotropic model, for every ε.
 //!
 //! No O(n) solve is known here (the isotropic trick rests on G's Green's-matrix structure,
@@ -145,6 +147,30 @@ mod tests {
         for (a, b) in x.iter().zip(&iso) {
             assert!((a - b).abs() < 1e-10 * scale, "{a} vs {b}");
         }
+    }
+
+    /// The anisotropic branch of `rhs` solves its own relation: G^ε φ_t = r to rounding, and
+    /// it differs from the isotropic φ_t (so the Cholesky branch is the one that ran).
+    #[test]
+    fn rhs_solves_the_anisotropic_balance() {
+        let n = 48;
+        let d = Discretisation::new(n, 800.0);
+        let phi = bent(n);
+        let mut sys = AnisotropicKirchhoff::new(&d, 0.4);
+        let mut x = vec![0.0; n];
+        sys.rhs(&phi, &mut x);
+        let (s, c) = sin_cos(&phi);
+        let g = sys.friction_matrix(&s, &c);
+        let gx = &g * DVector::from_column_slice(&x);
+        let scale = sys.ws.r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in gx.iter().zip(&sys.ws.r) {
+            assert!((a - b).abs() < 1e-10 * scale, "{a} vs {b}");
+        }
+        let diff = x
+            .iter()
+            .zip(&sys.isotropic)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(diff > 1e-3 * x.iter().fold(0.0f64, |m, v| m.max(v.abs())));
     }
 
     /// The O(n²) assembly against the definition summed term by term (O(n³)).

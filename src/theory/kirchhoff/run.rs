@@ -421,7 +421,7 @@ impl Progress {
 /// let iso = buckling_run(300.0, &options).unwrap();
 /// let slippery = anisotropic_buckling_run(300.0, 0.5, &options).unwrap();
 /// // a tail that slides along itself at half the friction buckles sooner
-/// assert!(slippery.times[63] < iso.times[63]);
+/// assert!(slippery.times.last() < iso.times.last());
 /// ```
 pub fn anisotropic_buckling_run(
     gamma: f64,
