@@ -61,6 +61,14 @@ steps:
     needs: [critical_gamma]
     params: {count: 30, first_over_critical: 1.05, length_ratio_max: 9.0}
 
+  # The library again with tangential friction ε·η⊥, for the profile fits' friction-ratio
+  # refits; none by default (the paper's model is isotropic). Ask with
+  # --set 'kirchhoff_anisotropic.friction_ratios=[0.35, 0.5, 0.71, 1.41]'.
+  - id: kirchhoff_anisotropic
+    kind: kirchhoff_anisotropic
+    needs: [kirchhoff_sweep]
+    params: {friction_ratios: []}
+
   # Accuracy costs time: method-of-lines error vs wall time over n and tolerance.
   - id: kirchhoff_accuracy
     kind: kirchhoff_accuracy
@@ -102,7 +110,7 @@ steps:
   - id: profile_fits
     kind: profile_fits
     per: species
-    needs: [kirchhoff_sweep, bending, midlines]
+    needs: [kirchhoff_sweep, kirchhoff_anisotropic, bending, midlines]
     params: {bootstrap: 20}
 
   # Accuracy costs time: fit error against synthetic truth vs wall time over library density.

@@ -45,7 +45,7 @@ fn committed_events_are_recovered_from_their_frames() {
 
 /// Findings are outputs: generated with transverse friction twice the tangential one, the
 /// paper's isotropic fits land between the two (figure 4b's relation moves off the diagonal,
-/// but only to ≈ 1.7), and the refits with tangential friction ε·η⊥ (`friction_ratios`,
+/// but only to ≈ 1.7), and the refits with tangential friction ε·η⊥ (`kirchhoff_anisotropic`,
 /// `profile_fit::anisotropy`) estimate the ratio as 2 ± 0.3 — both as η⊥·v0/f and from the
 /// shapes alone (1/ε̂) — with η⊥ recovered better than by the isotropic fit.
 #[test]
@@ -67,7 +67,7 @@ fn friction_anisotropy_two_is_detected() {
             "run",
             "profile_fits/oscillatoria_lutea",
             "--set",
-            "profile_fits.friction_ratios=[0.35, 0.5, 0.71, 1.41]",
+            "kirchhoff_anisotropic.friction_ratios=[0.35, 0.5, 0.71, 1.41]",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -108,7 +108,7 @@ fn isotropic_friction_is_not_mistaken_for_anisotropy() {
             "run",
             "profile_fits/kamptonema_animale",
             "--set",
-            "profile_fits.friction_ratios=[0.5, 0.71, 1.41]",
+            "kirchhoff_anisotropic.friction_ratios=[0.5, 0.71, 1.41]",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -208,16 +208,16 @@ fn a_species_with_frames_is_read_from_them() {
     assert!(stderr(&o).contains("checksum mismatch"), "{}", stderr(&o));
 }
 
-/// Refits need something to compare ε = 1 with: `friction_ratios = [1]` is refused up front
-/// (exit 2, naming the parameter), as is a ratio outside [0.1, 10].
+/// The friction ratios are checked up front (exit 2, naming the parameter): 1 is the
+/// isotropic library itself, and ratios lie in [0.1, 10].
 #[test]
 fn friction_ratios_are_checked() {
     let p = project();
     for (value, says) in [
-        ("[1.0]", "other than 1"),
+        ("[1.0]", "kirchhoff_sweep's own"),
         ("[0.5, 40]", "friction_ratios[1]"),
     ] {
-        let set = format!("profile_fits.friction_ratios={value}");
+        let set = format!("kirchhoff_anisotropic.friction_ratios={value}");
         let o = run(
             &buckle_bin(),
             p.path(),

@@ -98,7 +98,7 @@ pub enum ProfileFit {
     /// own B (so Γ and t₀ are scored separately, free of the species-median B).
     FMedianAbsRelError,
     EtaMedianAbsRelError,
-    /// Only with `friction_ratios` (the refits with tangential friction ε·η⊥,
+    /// Only with `kirchhoff_anisotropic.friction_ratios` (the refits with friction ε·η⊥,
     /// `profile_fit::anisotropy`): events refitted; medians of η⊥·v0/f and of 1/ε̂ at the best
     /// ε; synthetic data: median |f/f_true − 1| and |η⊥/η⊥,true − 1| of the refits.
     AnisotropicN,

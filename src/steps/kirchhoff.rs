@@ -151,6 +151,18 @@ pub fn profile_table(lib: &ProfileLibrary) -> Result<Table> {
         .map_err(|e| Error::failed(format!("kirchhoff_sweep: building the profile table: {e}")))
 }
 
+impl LibraryRecord {
+    /// The record of `lib` (its snapshots go to a table, [`profile_table`]).
+    pub fn of(lib: &ProfileLibrary) -> Self {
+        LibraryRecord {
+            n: lib.n,
+            options: lib.options.clone(),
+            gammas: lib.entries.iter().map(|e| e.gamma).collect(),
+            linear_growth_rates: lib.entries.iter().map(|e| e.linear_growth_rate).collect(),
+        }
+    }
+}
+
 /// Rebuilds the library from the artifact of a `kirchhoff_sweep` instance `id`.
 pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
     if a.kind != KirchhoffSweep::NAME {
@@ -166,7 +178,18 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
         .tables
         .get(PROFILE_TABLE)
         .ok_or_else(|| Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'")))?;
-    let bad = |what: String| Error::failed(format!("input {id}, table {PROFILE_TABLE}: {what}"));
+    decode_library(id, &record, PROFILE_TABLE, table)
+}
+
+/// A library from its record and its snapshot table `table_name` (of input `id`).
+pub fn decode_library(
+    id: &str,
+    record: &LibraryRecord,
+    table_name: &str,
+    table: &Table,
+) -> Result<ProfileLibrary> {
+    let record = record.clone();
+    let bad = |what: String| Error::failed(format!("input {id}, table {table_name}: {what}"));
     let f64s = |name: &str| -> Result<Vec<f64>> {
         let col = table
             .column(name)
@@ -276,12 +299,7 @@ impl StepKind for KirchhoffSweep {
         let lib = profile_library(&gammas, &p.options).map_err(failed)?;
         let table = profile_table(&lib)?;
         let last = lib.entries.last().map(|e| e.gamma).unwrap_or(f64::NAN);
-        let record = LibraryRecord {
-            n: lib.n,
-            options: lib.options.clone(),
-            gammas: lib.entries.iter().map(|e| e.gamma).collect(),
-            linear_growth_rates: lib.entries.iter().map(|e| e.linear_growth_rate).collect(),
-        };
+        let record = LibraryRecord::of(&lib);
         Ok(StepOutput::new(record)
             .table(PROFILE_TABLE, table)
             .result(keys::PROFILE_LIBRARY_N_GAMMA, lib.entries.len())

@@ -3,6 +3,7 @@
 //! adapter from its parameters and inputs to the science modules, naming its results by the
 //! results contract.
 
+pub mod anisotropic_library;
 pub mod bead_chain;
 pub mod bending;
 pub mod buckling;
@@ -39,6 +40,7 @@ pub fn register(r: &mut Registry) {
         .register::<forces::ActiveForceStep>()
         .register::<kirchhoff::KirchhoffSweep>()
         .register::<kirchhoff::KirchhoffAccuracy>()
+        .register::<anisotropic_library::KirchhoffAnisotropic>()
         .register::<bead_chain::BeadChainRuns>()
         .register::<bead_chain::BeadChainSweep>()
         .register::<bead_chain::BeadChainAccuracy>()

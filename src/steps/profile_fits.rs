@@ -14,6 +14,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::anisotropic_library;
 use super::bending::BendingModuli;
 use super::data;
 use super::frames::Midlines;
@@ -28,7 +29,7 @@ use crate::profile_fit::{EventFit, EventInput, FitOptions, ProfileModel, fit_eve
 use crate::stats::quantile;
 use crate::synth::EVENTS_TRUTH_FILE;
 use crate::synth::events::TrackedEvents;
-use crate::theory::sweep::{ProfileLibrary, anisotropic_profile_library};
+use crate::theory::sweep::ProfileLibrary;
 use crate::workflow::kind::bounded;
 use crate::workflow::{StepContext, StepKind, StepOutput};
 
@@ -40,12 +41,6 @@ pub struct ProfileFitParams {
     /// Refits on random subsets of frames (the paper's "very coarse bootstrapping": 20).
     #[serde(default = "default_bootstrap")]
     pub bootstrap: usize,
-    /// Tangential/transverse friction ratios ε = η∥/η⊥ to refit every event with besides the
-    /// paper's ε = 1 (`profile_fit::anisotropy`; e.g. [0.35, 0.5, 0.71, 1.41]); empty (the
-    /// default): the paper's isotropic analysis only. Each ε costs a library (30 dense runs,
-    /// ≈ 0.3 s on 2 cores) and a fit of every event.
-    #[serde(default)]
-    pub friction_ratios: Vec<f64>,
 }
 
 fn default_bootstrap() -> usize {
@@ -99,7 +94,7 @@ pub struct ProfileFitsOutput {
     /// Median over events of η_fit/(f_fit/v0).
     pub friction_anisotropy_median: Option<f64>,
     pub recovery: Option<Recovery>,
-    /// The refits with tangential friction ε·η⊥ (only with `friction_ratios`), per event in
+    /// The refits with tangential friction ε·η⊥ (only when `kirchhoff_anisotropic` has libraries), per event in
     /// the order of `fits` (None: that refit failed).
     #[serde(default)]
     pub anisotropic: Vec<Option<FrictionRatioFit>>,
@@ -116,16 +111,7 @@ impl StepKind for ProfileFits {
 
     fn check(p: &Self::Params) -> std::result::Result<(), String> {
         // each refit is a full profile fit of every event: a thousand take hours already
-        bounded("bootstrap", p.bootstrap, 1..=1_000)?;
-        bounded("friction_ratios (count)", p.friction_ratios.len(), 0..=8)?;
-        for (k, &e) in p.friction_ratios.iter().enumerate() {
-            bounded(&format!("friction_ratios[{k}]"), e, 0.1..=10.0)?;
-        }
-        if !p.friction_ratios.is_empty() && p.friction_ratios.iter().all(|&e| e == 1.0) {
-            // ε = 1 is always fitted: there would be nothing to compare it with
-            return Err("friction_ratios needs at least one ratio other than 1".into());
-        }
-        Ok(())
+        bounded("bootstrap", p.bootstrap, 1..=1_000)
     }
 
     fn reads(_: &ProfileFitParams, species: Option<&str>) -> Vec<String> {
@@ -220,18 +206,13 @@ impl StepKind for ProfileFits {
         out.friction_anisotropy_median = quantile::median("anisotropy", &ratios).ok();
         out.recovery = recovery(ctx, &sp, &out.fits)?;
         let mut refit_notes = Vec::new();
-        let anisotropic = if p.friction_ratios.is_empty() {
+        let ratio_libraries = anisotropic_library::libraries(ctx)?;
+        let ratios: Vec<f64> = ratio_libraries.iter().map(|(e, _)| *e).collect();
+        let anisotropic = if ratio_libraries.is_empty() {
             None
         } else {
-            let (refits, notes) = refit_anisotropic(
-                &p.friction_ratios,
-                &library,
-                &model,
-                &inputs,
-                &out,
-                &options,
-                seed,
-            );
+            let (refits, notes) =
+                refit_anisotropic(ratio_libraries, &model, &inputs, &out, &options, seed);
             out.anisotropic = refits;
             refit_notes = notes;
             anisotropic_summary(ctx, &sp, &out)?
@@ -285,14 +266,14 @@ impl StepKind for ProfileFits {
                 .result(key(ProfileFit::AnisotropicAtGridEdge), a.at_edge)
                 .note(format!(
                     "profile fits {sp}, refitted with tangential friction ε·η⊥ (ε = {:?} and 1): {} of {} events; transverse/tangential friction η⊥·v0/f median {:.3}, 1/ε̂ median {:.3}; {} at an end of the ε grid",
-                    p.friction_ratios,
+                    ratios,
                     a.n,
                     out.fits.len(),
                     a.ratio_median,
                     a.shape_median,
                     a.at_edge
                 ));
-        } else if !p.friction_ratios.is_empty() {
+        } else if !ratios.is_empty() {
             step = step.note(format!(
                 "profile fits {sp}: no event could be refitted with tangential friction ε·η⊥"
             ));
@@ -333,13 +314,12 @@ impl StepKind for ProfileFits {
     }
 }
 
-/// The refits of every fitted event with the libraries at each ε of `ratios` and at 1 (the
-/// given model), in parallel over events, and what went wrong: a library that cannot be built
-/// (a run that does not reach 90°) is left out, an event whose refit fails keeps only its
-/// isotropic fit (None); each is said in a note.
+/// The refits of every fitted event with the libraries at each ε (`kirchhoff_anisotropic`)
+/// and at 1 (the given model), in parallel over events, and what went wrong: a library the
+/// model refuses is left out, an event whose refit fails keeps only its isotropic fit (None);
+/// each is said in a note.
 fn refit_anisotropic(
-    ratios: &[f64],
-    library: &ProfileLibrary,
+    ratio_libraries: Vec<(f64, ProfileLibrary)>,
     model: &ProfileModel,
     inputs: &[(EventInput, f64)],
     out: &ProfileFitsOutput,
@@ -348,25 +328,15 @@ fn refit_anisotropic(
 ) -> (Vec<Option<FrictionRatioFit>>, Vec<String>) {
     use rand::SeedableRng;
     use rayon::prelude::*;
-    let gammas: Vec<f64> = library.entries.iter().map(|e| e.gamma).collect();
-    let mut eps: Vec<f64> = ratios.iter().copied().chain([1.0]).collect();
-    eps.sort_by(f64::total_cmp);
-    eps.dedup();
     let mut notes = Vec::new();
-    let mut models = Vec::with_capacity(eps.len());
-    for e in eps {
-        if e == 1.0 {
-            models.push((e, model.clone()));
-            continue;
-        }
-        let built = anisotropic_profile_library(&gammas, e, &library.options)
-            .map_err(|err| err.to_string())
-            .and_then(|lib| ProfileModel::new(&lib).map_err(|err| err.to_string()));
-        match built {
+    let mut models = vec![(1.0, model.clone())];
+    for (e, lib) in ratio_libraries {
+        match ProfileModel::new(&lib) {
             Ok(m) => models.push((e, m)),
-            Err(why) => notes.push(format!("no library at ε = {e}, left out: {why}")),
+            Err(why) => notes.push(format!("library at ε = {e} left out: {why}")),
         }
     }
+    models.sort_by(|a, b| a.0.total_cmp(&b.0));
     let refits: Vec<(Option<FrictionRatioFit>, Vec<String>)> = out
         .fits
         .par_iter()
