@@ -106,7 +106,8 @@ steps:
     params: {point_spacing_um: 2.0}
 
   # Methods, "Numerics and fitting": contours fitted against the profile library, giving f and
-  # η per event with the species median B (figures 4, S3); skipped where no contours.
+  # η per event with the species median B (figures 4, S3); skipped where no contours. With
+  # libraries in kirchhoff_anisotropic, every event is also refitted at each friction ratio.
   - id: profile_fits
     kind: profile_fits
     per: species

@@ -113,7 +113,13 @@ fn isotropic_friction_is_not_mistaken_for_anisotropy() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let r = results(p.path());
-    let a = &r["species"]["kamptonema_animale"]["profile_fits"]["anisotropic_fit"];
+    let pf = &r["species"]["kamptonema_animale"]["profile_fits"];
+    let a = &pf["anisotropic_fit"];
+    let n = |v: &serde_json::Value| v.as_f64().unwrap_or(0.0);
+    assert!(
+        n(&a["n"]) >= 0.9 * n(&pf["n"]) && n(&pf["n"]) >= 10.0,
+        "{pf}"
+    );
     let ratio = a["friction_anisotropy_median"].as_f64().unwrap_or(f64::NAN);
     assert!((ratio - 1.0).abs() < 0.15, "{a}");
     let shape = a["shape_anisotropy_median"].as_f64().unwrap_or(f64::NAN);
@@ -216,6 +222,7 @@ fn friction_ratios_are_checked() {
     for (value, says) in [
         ("[1.0]", "kirchhoff_sweep's own"),
         ("[0.5, 40]", "friction_ratios[1]"),
+        ("[0.5, 0.5]", "repeated"),
     ] {
         let set = format!("kirchhoff_anisotropic.friction_ratios={value}");
         let o = run(

@@ -396,3 +396,46 @@ fn beyond_library_range_is_flagged() {
         ),
     }
 }
+
+/// The refits' handedness (`anisotropy` passes the isotropic fit's): the one the grid search
+/// chose, passed back in, changes nothing; the opposite one fits far worse.
+#[test]
+fn a_given_handedness_changes_nothing() {
+    let model = test_model();
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let (input, _) = event(
+        "h",
+        180.0,
+        120.0,
+        10.0,
+        0.3,
+        &SynthOptions::default(),
+        &mut rng,
+    );
+    let o = FitOptions {
+        bootstrap_replicates: 0,
+        ..FitOptions::default()
+    };
+    let seeded = || ChaCha8Rng::seed_from_u64(3);
+    let free = fit_event(&model, &input.contours, 180.0, B_JM, &o, &mut seeded()).unwrap();
+    let given = FitOptions {
+        mirrored: Some(free.alignment.mirrored),
+        ..o.clone()
+    };
+    let same = fit_event(&model, &input.contours, 180.0, B_JM, &given, &mut seeded()).unwrap();
+    assert_eq!(same.gamma.to_bits(), free.gamma.to_bits());
+    assert_eq!(same.residual_um2.to_bits(), free.residual_um2.to_bits());
+    let flipped = FitOptions {
+        mirrored: Some(!free.alignment.mirrored),
+        ..o.clone()
+    };
+    let wrong = fit_event(
+        &model,
+        &input.contours,
+        180.0,
+        B_JM,
+        &flipped,
+        &mut seeded(),
+    );
+    assert!(wrong.map_or(true, |w| w.residual_um2 > 4.0 * free.residual_um2));
+}

@@ -46,33 +46,31 @@ pub struct AnisotropicRecord {
     pub failed: Vec<(f64, String)>,
 }
 
-/// The libraries of the step's input `kirchhoff_anisotropic`, by ε; none if the step does not
-/// need one (a workflow without it refits nothing).
-pub fn libraries(ctx: &StepContext) -> Result<Vec<(f64, ProfileLibrary)>> {
-    let Ok(a) = ctx.input_artifact(KirchhoffAnisotropic::NAME) else {
-        return Ok(Vec::new());
-    };
+/// The libraries of the step's input `kirchhoff_anisotropic` by ε, and the ratios it left out
+/// (with the reason); none if the step does not need one (a workflow without it refits
+/// nothing).
+pub type RatioLibraries = (Vec<(f64, ProfileLibrary)>, Vec<(f64, String)>);
+
+pub fn libraries(ctx: &StepContext) -> Result<RatioLibraries> {
     let id = KirchhoffAnisotropic::NAME;
-    if a.kind != id {
-        return Err(Error::failed(format!(
-            "input {id} was produced by kind '{}', expected '{id}'",
-            a.kind
-        )));
+    if ctx.find(id).is_none() {
+        return Ok((Vec::new(), Vec::new()));
     }
-    let record = AnisotropicRecord::deserialize(&a.record)
-        .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))?;
-    record
+    let record = ctx.input::<KirchhoffAnisotropic>(id)?;
+    let a = ctx.input_artifact(id)?;
+    let libraries = record
         .libraries
-        .iter()
+        .into_iter()
         .map(|r| {
             let table = a
                 .tables
                 .get(&r.table)
                 .ok_or_else(|| Error::failed(format!("input {id}: no table '{}'", r.table)))?;
-            let lib = kirchhoff::decode_library(id, &r.library, &r.table, table)?;
+            let lib = kirchhoff::decode_library(id, r.library, &r.table, table)?;
             Ok((r.tangential_over_transverse, lib))
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    Ok((libraries, record.failed))
 }
 
 impl StepKind for KirchhoffAnisotropic {

@@ -113,7 +113,7 @@ pub fn profile_table(lib: &ProfileLibrary) -> Result<Table> {
     for (k, e) in lib.entries.iter().enumerate() {
         if e.profiles.len() != e.times.len() || e.head_angles.len() != e.times.len() {
             return Err(Error::failed(format!(
-                "kirchhoff_sweep: entry {k} has {} times, {} profiles, {} head angles",
+                "profile table: entry {k} has {} times, {} profiles, {} head angles",
                 e.times.len(),
                 e.profiles.len(),
                 e.head_angles.len()
@@ -122,7 +122,7 @@ pub fn profile_table(lib: &ProfileLibrary) -> Result<Table> {
         for (j, profile) in e.profiles.iter().enumerate() {
             if profile.len() != lib.n {
                 return Err(Error::failed(format!(
-                    "kirchhoff_sweep: entry {k} snapshot {j} has {} segments, expected {}",
+                    "profile table: entry {k} snapshot {j} has {} segments, expected {}",
                     profile.len(),
                     lib.n
                 )));
@@ -148,7 +148,7 @@ pub fn profile_table(lib: &ProfileLibrary) -> Result<Table> {
             .map(|(i, col)| Column::new(phi_column(i).into(), col)),
     );
     DataFrame::new(rows, columns)
-        .map_err(|e| Error::failed(format!("kirchhoff_sweep: building the profile table: {e}")))
+        .map_err(|e| Error::failed(format!("building the profile table: {e}")))
 }
 
 impl LibraryRecord {
@@ -178,17 +178,16 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
         .tables
         .get(PROFILE_TABLE)
         .ok_or_else(|| Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'")))?;
-    decode_library(id, &record, PROFILE_TABLE, table)
+    decode_library(id, record, PROFILE_TABLE, table)
 }
 
 /// A library from its record and its snapshot table `table_name` (of input `id`).
 pub fn decode_library(
     id: &str,
-    record: &LibraryRecord,
+    record: LibraryRecord,
     table_name: &str,
     table: &Table,
 ) -> Result<ProfileLibrary> {
-    let record = record.clone();
     let bad = |what: String| Error::failed(format!("input {id}, table {table_name}: {what}"));
     let f64s = |name: &str| -> Result<Vec<f64>> {
         let col = table

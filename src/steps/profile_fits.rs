@@ -11,6 +11,11 @@
 //! median): `|f_fit·B_i/B_med / f_i − 1| = |Γ_fit/Γ_i − 1|`, and likewise for η with the
 //! transverse friction η⊥ the buckling dynamics sets (the profiles are "measured transversely",
 //! Discussion). The anisotropy estimate `η_fit/(f_fit/v0) = t₀ v0/(Γ L)` needs no B at all.
+//!
+//! When the input `kirchhoff_anisotropic` holds libraries with tangential friction ε·η⊥ (its
+//! `friction_ratios`; none by default), every fitted event is refitted with each of them and
+//! the isotropic one (`profile_fit::anisotropy`), giving η⊥, f and the ratio at the best ε
+//! (`profile_fits.anisotropic_fit.*`); what could not be refitted is said in notes, one per ε.
 
 use serde::{Deserialize, Serialize};
 
@@ -94,8 +99,8 @@ pub struct ProfileFitsOutput {
     /// Median over events of η_fit/(f_fit/v0).
     pub friction_anisotropy_median: Option<f64>,
     pub recovery: Option<Recovery>,
-    /// The refits with tangential friction ε·η⊥ (only when `kirchhoff_anisotropic` has libraries), per event in
-    /// the order of `fits` (None: that refit failed).
+    /// The refits with tangential friction ε·η⊥ (only when `kirchhoff_anisotropic` has
+    /// libraries), per event in the order of `fits` (None: that refit failed).
     #[serde(default)]
     pub anisotropic: Vec<Option<FrictionRatioFit>>,
     pub skipped: bool,
@@ -155,6 +160,8 @@ impl StepKind for ProfileFits {
                 )));
         }
         let library = kirchhoff::library(ctx)?;
+        // decoded before the fits, so that a bad input fails before the long part
+        let (ratio_libraries, left_out) = anisotropic_library::libraries(ctx)?;
         let model = ProfileModel::new(&library).map_err(|e| Error::failed(e.to_string()))?;
         let event_of = |id: &str| buckling.iter().find(|r| r.event == id);
         let mut inputs = Vec::new();
@@ -205,8 +212,10 @@ impl StepKind for ProfileFits {
             .collect();
         out.friction_anisotropy_median = quantile::median("anisotropy", &ratios).ok();
         out.recovery = recovery(ctx, &sp, &out.fits)?;
-        let mut refit_notes = Vec::new();
-        let ratio_libraries = anisotropic_library::libraries(ctx)?;
+        let mut refit_notes: Vec<String> = left_out
+            .iter()
+            .map(|(e, why)| format!("no refits at ε = {e} (kirchhoff_anisotropic: {why})"))
+            .collect();
         let ratios: Vec<f64> = ratio_libraries.iter().map(|(e, _)| *e).collect();
         let anisotropic = if ratio_libraries.is_empty() {
             None
@@ -214,7 +223,7 @@ impl StepKind for ProfileFits {
             let (refits, notes) =
                 refit_anisotropic(ratio_libraries, &model, &inputs, &out, &options, seed);
             out.anisotropic = refits;
-            refit_notes = notes;
+            refit_notes.extend(notes);
             anisotropic_summary(ctx, &sp, &out)?
         };
         let fs: Vec<f64> = out
@@ -337,33 +346,56 @@ fn refit_anisotropic(
         }
     }
     models.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let refits: Vec<(Option<FrictionRatioFit>, Vec<String>)> = out
+    // per event: the refit, or why there is none; and the ε whose fit failed
+    type Refit = (
+        std::result::Result<FrictionRatioFit, String>,
+        Vec<(f64, String)>,
+    );
+    let refits: Vec<Refit> = out
         .fits
         .par_iter()
         .enumerate()
         .map(|(k, f)| {
             let ev = &f.fit.event;
             let Some((input, _)) = inputs.iter().find(|(i, _)| &i.contours.event == ev) else {
-                return (None, vec![format!("{ev}: no contours to refit")]);
+                return (Err("no contours to refit".to_string()), Vec::new());
             };
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             rng.set_stream(k as u64);
             match fit_friction_ratio(&models, &f.fit, &input.contours, options, &mut rng) {
-                Ok((fit, failed)) => (
-                    Some(fit),
-                    failed
-                        .into_iter()
-                        .map(|(e, why)| format!("{ev}: refit at ε = {e} failed: {why}"))
-                        .collect(),
-                ),
-                Err(e) => (None, vec![format!("{ev}: not refitted: {e}")]),
+                Ok((fit, failed)) => (Ok(fit), failed),
+                Err(e) => (Err(e.to_string()), Vec::new()),
             }
         })
         .collect();
     let mut fits = Vec::with_capacity(refits.len());
-    for (fit, n) in refits {
-        fits.push(fit);
-        notes.extend(n);
+    let mut failed_at: Vec<(f64, Vec<String>)> = Vec::new();
+    for (ev, (fit, failed)) in out.fits.iter().zip(refits) {
+        match fit {
+            Ok(fit) => fits.push(Some(fit)),
+            Err(why) => {
+                notes.push(format!("{}: not refitted: {why}", ev.fit.event));
+                fits.push(None);
+            }
+        }
+        for (e, why) in failed {
+            let at = match failed_at.iter().position(|(x, _)| *x == e) {
+                Some(k) => k,
+                None => {
+                    failed_at.push((e, Vec::new()));
+                    failed_at.len() - 1
+                }
+            };
+            failed_at[at].1.push(format!("{} ({why})", ev.fit.event));
+        }
+    }
+    failed_at.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (e, events) in failed_at {
+        notes.push(format!(
+            "refits at ε = {e} failed for {} events: {}",
+            events.len(),
+            events.join("; ")
+        ));
     }
     (fits, notes)
 }

@@ -421,7 +421,8 @@ impl Progress {
 /// let iso = buckling_run(300.0, &options).unwrap();
 /// let slippery = anisotropic_buckling_run(300.0, 0.5, &options).unwrap();
 /// // a tail that slides along itself at half the friction buckles sooner
-/// assert!(slippery.times.last() < iso.times.last());
+/// let t90 = |r: &buckle::theory::kirchhoff::BucklingRun| *r.times.last().unwrap();
+/// assert!(t90(&slippery) < t90(&iso));
 /// ```
 pub fn anisotropic_buckling_run(
     gamma: f64,
