@@ -95,6 +95,21 @@ fn friction_anisotropy_two_is_detected() {
         "η⊥ error {eta} (isotropic {eta_iso})"
     );
     assert!(num(&a["f_median_abs_rel_error"]) < 0.10, "{a}");
+    // the report's numbers table shows the refits' ratio as a claim row whose verdict says
+    // the paper's f/v ≈ η does not hold here
+    let html = std::fs::read_to_string(p.path().join("reports/index.html"))
+        .expect("report")
+        .replace("&#x2f;", "/");
+    let row = "Claim f/v ≈ η, refitted with η∥ ≠ η⊥: median η⊥/(f/v0), O. lutea";
+    let at = html
+        .find(row)
+        .unwrap_or_else(|| panic!("no row '{row}' in the report"));
+    let rest = &html[at..];
+    let row_html = &rest[..rest.find("</tr>").unwrap_or(rest.len())];
+    assert!(
+        row_html.contains(&format!("{ratio:.3}")) && row_html.contains("check fails"),
+        "{row_html}"
+    );
 }
 
 /// The control: on the committed stand-in (η⊥ = η∥) the refits find no anisotropy.

@@ -75,7 +75,6 @@ pub fn best_ratio(points: &[(f64, f64)]) -> (f64, bool) {
 /// Refits `fit`'s event (its kept frames of `contours`) with each `(ε, model)` of `models`
 /// (sorted by ε, ε = 1 included for the comparison to be fair) and interpolates as the module
 /// doc says. Also returns the ε whose fit failed, with the reason.
-#[allow(non_snake_case)]
 pub fn fit_friction_ratio(
     models: &[(f64, ProfileModel)],
     fit: &EventFit,

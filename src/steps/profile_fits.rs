@@ -216,13 +216,16 @@ impl StepKind for ProfileFits {
             .iter()
             .map(|(e, why)| format!("no refits at ε = {e} (kirchhoff_anisotropic: {why})"))
             .collect();
-        let ratios: Vec<f64> = ratio_libraries.iter().map(|(e, _)| *e).collect();
+        // the ratios refitted with (those whose library the model took), for the note
+        let mut ratios: Vec<f64> = ratio_libraries.iter().map(|(e, _)| *e).collect();
+        let asked = !ratio_libraries.is_empty() || !left_out.is_empty();
         let anisotropic = if ratio_libraries.is_empty() {
             None
         } else {
-            let (refits, notes) =
+            let (refits, notes, used) =
                 refit_anisotropic(ratio_libraries, &model, &inputs, &out, &options, seed);
             out.anisotropic = refits;
+            ratios = used;
             refit_notes.extend(notes);
             anisotropic_summary(ctx, &sp, &out)?
         };
@@ -282,7 +285,7 @@ impl StepKind for ProfileFits {
                     a.shape_median,
                     a.at_edge
                 ));
-        } else if !ratios.is_empty() {
+        } else if asked {
             step = step.note(format!(
                 "profile fits {sp}: no event could be refitted with tangential friction ε·η⊥"
             ));
@@ -326,7 +329,7 @@ impl StepKind for ProfileFits {
 /// The refits of every fitted event with the libraries at each ε (`kirchhoff_anisotropic`)
 /// and at 1 (the given model), in parallel over events, and what went wrong: a library the
 /// model refuses is left out, an event whose refit fails keeps only its isotropic fit (None);
-/// each is said in a note.
+/// each is said in a note. Also returns the ratios ≠ 1 refitted with.
 fn refit_anisotropic(
     ratio_libraries: Vec<(f64, ProfileLibrary)>,
     model: &ProfileModel,
@@ -334,7 +337,7 @@ fn refit_anisotropic(
     out: &ProfileFitsOutput,
     options: &FitOptions,
     seed: u64,
-) -> (Vec<Option<FrictionRatioFit>>, Vec<String>) {
+) -> (Vec<Option<FrictionRatioFit>>, Vec<String>, Vec<f64>) {
     use rand::SeedableRng;
     use rayon::prelude::*;
     let mut notes = Vec::new();
@@ -397,7 +400,12 @@ fn refit_anisotropic(
             events.join("; ")
         ));
     }
-    (fits, notes)
+    let used = models
+        .iter()
+        .map(|(e, _)| *e)
+        .filter(|&e| e != 1.0)
+        .collect();
+    (fits, notes, used)
 }
 
 /// What the refits say about a species: medians, and recovery where there is a truth.
