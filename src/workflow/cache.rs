@@ -82,11 +82,19 @@ fn escape_instance(instance: &str) -> String {
     instance.replace('/', "__")
 }
 
-/// The names in a cache's `entries/` and `state/`, read once (see [`Cache::listing`]).
+/// The names in a cache's `entries/` and `state/`, read once (see [`Cache::listing`]), or
+/// not read at all ([`Listing::unread`]: every question goes to the file system).
 #[derive(Debug, Default)]
 pub struct Listing {
-    entries: std::collections::HashSet<String>,
-    state: std::collections::HashSet<String>,
+    entries: Option<std::collections::HashSet<String>>,
+    state: Option<std::collections::HashSet<String>>,
+}
+
+impl Listing {
+    /// A listing that knows nothing, so rules nothing out.
+    pub fn unread() -> Listing {
+        Listing::default()
+    }
 }
 
 fn names(dir: &Path) -> std::collections::HashSet<String> {
@@ -106,22 +114,20 @@ impl Cache {
     /// something to find.
     pub fn listing(&self) -> Listing {
         Listing {
-            entries: names(&self.root.join("entries")),
-            state: names(&self.root.join("state")),
+            entries: Some(names(&self.root.join("entries"))),
+            state: Some(names(&self.root.join("state"))),
         }
     }
 
     /// [`Cache::contains`], asked of `listing` first.
     pub fn contains_listed(&self, listing: &Listing, key: &str) -> bool {
-        listing.entries.contains(key) && self.contains(key)
+        listing.entries.as_ref().is_none_or(|e| e.contains(key)) && self.contains(key)
     }
 
     /// [`Cache::pointer`], asked of `listing` first.
     pub fn pointer_listed(&self, listing: &Listing, instance: &str) -> Option<KeyParts> {
-        if listing
-            .state
-            .contains(&format!("{}.json", escape_instance(instance)))
-        {
+        let name = format!("{}.json", escape_instance(instance));
+        if listing.state.as_ref().is_none_or(|s| s.contains(&name)) {
             self.pointer(instance)
         } else {
             None
@@ -382,13 +388,17 @@ impl Cache {
         serde_json::from_slice(&bytes).ok()
     }
 
+    /// Records `parts` as `instance`'s latest. Bytes equal to those already there are not
+    /// written again: a forced step with an unchanged key would spend two fsyncs (a
+    /// millisecond) on rewriting them.
     pub fn set_pointer(&self, instance: &str, parts: &KeyParts) -> Result<()> {
         let dir = self.root.join("state");
         let bytes = serde_json::to_vec_pretty(parts).map_err(|e| Error::failed(e.to_string()))?;
-        atomic_write(
-            &dir.join(format!("{}.json", escape_instance(instance))),
-            &bytes,
-        )
+        let path = dir.join(format!("{}.json", escape_instance(instance)));
+        if fs::read(&path).is_ok_and(|was| was == bytes) {
+            return Ok(());
+        }
+        atomic_write(&path, &bytes)
     }
 
     /// The key of every entry folder, complete or not, sorted.

@@ -6,9 +6,30 @@
 //! The parts are kept, too, so that `plan` can say *what* changed, with values.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+
+/// Source file → fingerprint, one map per kind shared by all its instances' [`KeyParts`]
+/// (a kind's map names every module it uses transitively; cloning it per instance was a fifth
+/// of planning).
+pub type CodeMap = Arc<BTreeMap<String, String>>;
+
+/// A [`CodeMap`] stored as the plain map it is (serde's `rc` feature, without turning it on
+/// for every crate).
+mod shared_map {
+    use super::{BTreeMap, CodeMap, Deserialize, Serialize};
+    use std::sync::Arc;
+
+    pub fn serialize<S: serde::Serializer>(m: &CodeMap, s: S) -> Result<S::Ok, S::Error> {
+        m.as_ref().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<CodeMap, D::Error> {
+        BTreeMap::deserialize(d).map(Arc::new)
+    }
+}
 
 /// JSON with object keys sorted at every level: one text per value, whatever map order a
 /// dependency's serde_json features impose.
@@ -88,7 +109,8 @@ pub struct KeyParts {
     pub seed: String,
     pub species: Option<String>,
     /// Source file → token-level fingerprint, for every module the kind's code uses.
-    pub code: BTreeMap<String, String>,
+    #[serde(with = "shared_map")]
+    pub code: CodeMap,
     /// rustc version and `Cargo.lock` hash.
     pub toolchain: String,
     /// input instance id → its key
@@ -126,9 +148,53 @@ fn changed<'a>(
     out
 }
 
+/// The hash of a key's canonical bytes up to and including its code map, which comes first
+/// and is most of them (~80 files): the same for every instance of a kind, so `plan` hashes it
+/// once per kind and each instance only the rest ([`KeyParts::key_after`]; BLAKE3 fed in
+/// pieces equals BLAKE3 of the whole, so the keys are the very same).
+#[derive(Clone, Debug)]
+pub struct CodePrefix {
+    code: CodeMap,
+    hasher: blake3::Hasher,
+}
+
+impl CodePrefix {
+    pub fn new(code: CodeMap) -> Self {
+        let mut bytes = Vec::with_capacity(8192);
+        write_code_prefix(&code, &mut bytes);
+        let mut hasher = blake3::Hasher::new();
+        hasher.update(&bytes);
+        CodePrefix { code, hasher }
+    }
+
+    /// The map, to put in the parts whose keys this prefix is for.
+    pub fn code(&self) -> CodeMap {
+        self.code.clone()
+    }
+}
+
+fn write_code_prefix(code: &BTreeMap<String, String>, out: &mut Vec<u8>) {
+    out.extend_from_slice(b"{\"code\":");
+    write_string_map(code, out);
+}
+
 impl KeyParts {
     pub fn key(&self) -> String {
         hash_hex(&self.canonical())
+    }
+
+    /// [`KeyParts::key`], with the code map's part hashed already. Used only when `prefix`
+    /// holds this very map (the same `Arc`); any other prefix is ignored and the key computed
+    /// whole, so a mismatched prefix cannot give a wrong key.
+    pub fn key_after(&self, prefix: &CodePrefix) -> String {
+        if !Arc::ptr_eq(&self.code, &prefix.code) {
+            return self.key();
+        }
+        let mut rest = Vec::with_capacity(512);
+        self.write_after_code(&mut rest);
+        let mut h = prefix.hasher.clone();
+        h.update(&rest);
+        h.finalize().to_hex().to_string()
     }
 
     /// `canonical_json(serde_json::to_value(self))`, written field by field in sorted order
@@ -136,27 +202,31 @@ impl KeyParts {
     /// time building and dropping those values. The bytes are the same (tested), so keys are.
     fn canonical(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(512);
-        out.extend_from_slice(b"{\"code\":");
-        write_string_map(&self.code, &mut out);
+        write_code_prefix(&self.code, &mut out);
+        self.write_after_code(&mut out);
+        out
+    }
+
+    /// The canonical bytes after the code map.
+    fn write_after_code(&self, out: &mut Vec<u8>) {
         out.extend_from_slice(b",\"data\":");
-        write_string_map(&self.data, &mut out);
+        write_string_map(&self.data, out);
         out.extend_from_slice(b",\"inputs\":");
-        write_string_map(&self.inputs, &mut out);
+        write_string_map(&self.inputs, out);
         out.extend_from_slice(b",\"kind\":");
-        push_str_literal(&self.kind, &mut out);
+        push_str_literal(&self.kind, out);
         out.extend_from_slice(b",\"params\":");
-        write_canonical(&self.params, &mut out);
+        write_canonical(&self.params, out);
         out.extend_from_slice(b",\"seed\":");
-        push_str_literal(&self.seed, &mut out);
+        push_str_literal(&self.seed, out);
         out.extend_from_slice(b",\"species\":");
         match &self.species {
-            Some(s) => push_str_literal(s, &mut out),
+            Some(s) => push_str_literal(s, out),
             None => out.extend_from_slice(b"null"),
         }
         out.extend_from_slice(b",\"toolchain\":");
-        push_str_literal(&self.toolchain, &mut out);
+        push_str_literal(&self.toolchain, out);
         out.extend_from_slice(format!(",\"version\":{}}}", self.version).as_bytes());
-        out
     }
 
     /// Why `self` (now) differs from `old` (last run), naming what changed:
@@ -234,10 +304,10 @@ mod tests {
                 params: json!({"z": [1.5, {"b": null, "a": "µm\n"}], "a": true, "n": -3}),
                 seed: "00ff".into(),
                 species,
-                code: BTreeMap::from([
+                code: Arc::new(BTreeMap::from([
                     ("src/b.rs".into(), "2".into()),
                     ("src/a\tx.rs".into(), "1".into()),
-                ]),
+                ])),
                 toolchain: "rustc 1.89 (ü)".into(),
                 inputs: BTreeMap::from([("logistic/x".into(), "abc".into())]),
                 data: BTreeMap::new(),
@@ -255,7 +325,7 @@ mod tests {
             params: json!({"bootstrap": 200, "bin_width_um": 20}),
             seed: "s".into(),
             species: None,
-            code: BTreeMap::from([("src/a.rs".into(), "1".into())]),
+            code: Arc::new(BTreeMap::from([("src/a.rs".into(), "1".into())])),
             toolchain: "rustc".into(),
             inputs: BTreeMap::new(),
             data: BTreeMap::new(),
@@ -275,8 +345,44 @@ mod tests {
         assert_ne!(base.key(), other.key());
         assert_eq!(other.diff_reason(&base), "params: bootstrap 200 → 100");
         let mut other = base.clone();
-        other.code.insert("src/a.rs".into(), "2".into());
+        Arc::make_mut(&mut other.code).insert("src/a.rs".into(), "2".into());
         other.inputs.insert("bending/x".into(), "k".into());
         assert_eq!(other.diff_reason(&base), "code: src/a.rs; input: bending/x");
+    }
+
+    /// The key hashed after a per-kind prefix equals the key hashed whole, for parts sharing
+    /// the prefix's map; parts with another map (even an equal one) get their own whole key.
+    #[test]
+    fn a_key_after_the_code_prefix_is_the_whole_key() {
+        let code: CodeMap = Arc::new(
+            (0..90)
+                .map(|i| (format!("src/m{i}.rs"), format!("{i:064x}")))
+                .collect(),
+        );
+        let prefix = CodePrefix::new(code.clone());
+        let mut parts = KeyParts {
+            kind: "bending".into(),
+            version: 3,
+            params: json!({"bootstrap": 200, "nested": {"b": [1, 2.5], "a": "µ\"m"}}),
+            seed: "ab".into(),
+            species: Some("oscillatoria_lutea".into()),
+            code: prefix.code(),
+            toolchain: "rustc 1.89".into(),
+            inputs: BTreeMap::from([("calibration".into(), "k1".into())]),
+            data: BTreeMap::from([("x/y.csv".into(), "h".into())]),
+        };
+        assert_eq!(parts.key_after(&prefix), parts.key());
+        parts.species = None;
+        parts.params = json!([]);
+        assert_eq!(parts.key_after(&prefix), parts.key());
+        let whole = parts.key();
+        parts.code = Arc::new((*code).clone());
+        Arc::make_mut(&mut parts.code).insert("src/new.rs".into(), "1".into());
+        assert_ne!(
+            parts.key_after(&prefix),
+            whole,
+            "another map: the prefix is not used"
+        );
+        assert_eq!(parts.key_after(&prefix), parts.key());
     }
 }

@@ -2,14 +2,14 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 
 use super::cache::{Cache, Listing};
 use super::code;
 use super::graph::Graph;
-use super::key::{KeyParts, hash_hex};
+use super::key::{CodePrefix, KeyParts, hash_hex};
 use super::kind::Registry;
 use super::seed::step_seed;
 use super::spec::Spec;
@@ -58,9 +58,21 @@ pub fn data_hash(
     Ok(h)
 }
 
-/// Instance → (key parts, key) computed by an earlier `plan` of the same engine.
+/// What an earlier `plan` of the same engine computed: instance → (key parts, key), and each
+/// kind's code map with its hashed key prefix (a kind's code is fixed for the process).
 #[derive(Debug, Default)]
-pub struct KeyMemo(Mutex<BTreeMap<usize, (KeyParts, String)>>);
+pub struct KeyMemo(Mutex<Memo>);
+
+#[derive(Debug, Default)]
+struct Memo {
+    keys: BTreeMap<usize, (KeyParts, String)>,
+    codes: BTreeMap<String, CodePrefix>,
+}
+
+/// Closures up to this size ask the file system about each instance (a `stat` or two each)
+/// rather than list the cache's folders, which hold every entry ever kept (a thousand or more
+/// after weeks of work: a millisecond to list, against 60 µs for a one-step closure's stats).
+const LISTING_FROM_INSTANCES: usize = 256;
 
 /// Keys and states for `closure` (topologically ordered instance indices). A key whose parts
 /// equal those in `memo` is reused, any other computed and remembered; data hashes and
@@ -76,16 +88,20 @@ pub fn plan(
     forced: &BTreeSet<usize>,
     memo: &KeyMemo,
 ) -> Result<Vec<PlanRow>> {
-    let mut known = memo
+    let mut guard = memo
         .0
         .lock()
         .map_err(|_| Error::failed("key memo poisoned"))?;
+    let Memo { keys: known, codes } = &mut *guard;
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
-    let mut code_of: BTreeMap<&str, BTreeMap<String, String>> = BTreeMap::new();
     let mut memo = BTreeMap::new();
     let mut stat = StatCache::open(cache.root().join("stat.json"));
     let mut rows = Vec::with_capacity(closure.len());
-    let listing = cache.listing();
+    let listing = if closure.len() >= LISTING_FROM_INSTANCES {
+        cache.listing()
+    } else {
+        Listing::unread()
+    };
     for &i in closure {
         let inst = &graph.instances[i];
         let step = &spec.steps[inst.step];
@@ -111,17 +127,16 @@ pub fn plan(
                 )
             })
             .collect();
-        let code = code_of
-            .entry(step.kind.as_str())
-            .or_insert_with(|| kind.code())
-            .clone();
+        let prefix = codes
+            .entry(step.kind.clone())
+            .or_insert_with(|| CodePrefix::new(Arc::new(kind.code())));
         let parts = KeyParts {
             kind: step.kind.clone(),
             version: kind.version(),
             params: step.params.clone(),
             seed: hash_hex(&step_seed(spec.seed, &inst.id)),
             species: inst.species.clone(),
-            code,
+            code: prefix.code(),
             toolchain: code::toolchain().to_string(),
             inputs,
             data,
@@ -130,7 +145,7 @@ pub fn plan(
         let key = match known.get(&i) {
             Some((was, key)) if *was == parts => key.clone(),
             _ => {
-                let key = parts.key();
+                let key = parts.key_after(prefix);
                 known.insert(i, (parts.clone(), key.clone()));
                 key
             }
