@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::cache::atomic_write;
+use super::files::sync_dir;
 use crate::error::{Error, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -72,8 +73,9 @@ pub const KEEP_RUNS: usize = 50;
 /// newest `keep` run files (ids sort chronologically).
 pub fn save_run(dir: &Path, record: &RunRecord, keep: usize) -> Result<()> {
     let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
-    atomic_write(&dir.join(format!("{}.json", record.run_id)), &bytes)?;
-    atomic_write(&dir.join("last.json"), &bytes)?;
+    let run = dir.join(format!("{}.json", record.run_id));
+    atomic_write(&run, &bytes)?;
+    point_last_at(dir, &run, &bytes)?;
     let mut runs = run_files(dir);
     if runs.len() > keep {
         let excess = runs.len() - keep;
@@ -82,6 +84,23 @@ pub fn save_run(dir: &Path, record: &RunRecord, keep: usize) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `last.json` becomes the run file `run` (`bytes`): a hard link renamed over it, so it is
+/// never half-written and costs no second write and fsync of the same bytes (a forced
+/// one-step run spent a millisecond on the two copies). Where the file system has no hard
+/// links, a copy written as the run file was.
+fn point_last_at(dir: &Path, run: &Path, bytes: &[u8]) -> Result<()> {
+    let last = dir.join("last.json");
+    let link = dir.join(format!(".last-{}.tmp", std::process::id()));
+    let _ = std::fs::remove_file(&link);
+    let linked = std::fs::hard_link(run, &link).and_then(|()| std::fs::rename(&link, &last));
+    if linked.is_ok() {
+        sync_dir(dir);
+        return Ok(());
+    }
+    let _ = std::fs::remove_file(&link);
+    atomic_write(&last, bytes)
 }
 
 /// The run files of `dir`, oldest first (not `last.json`).
@@ -181,6 +200,8 @@ mod tests {
         let last: RunRecord =
             serde_json::from_slice(&std::fs::read(dir.path().join("last.json")).unwrap()).unwrap();
         assert_eq!(last.run_id, run_id(1_004, 1));
+        let names = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(names, 4, "three runs and last.json, no link left behind");
     }
 
     #[test]
