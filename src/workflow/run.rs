@@ -27,6 +27,10 @@ pub struct RunOutcome {
     pub errors: Vec<Error>,
 }
 
+/// Fewer fresh entries than this are checked on the calling thread (a check is a manifest
+/// read and a few stats, ~20 µs).
+const PARALLEL_CHECKS_FROM: usize = 16;
+
 impl Engine {
     /// Run what `targets` need (all if empty) with `jobs` threads on this machine.
     pub fn run(&self, targets: &[String], jobs: usize) -> Result<RunOutcome> {
@@ -135,17 +139,21 @@ impl Engine {
         };
         let mut checked = BTreeMap::new();
         // The fresh entries checked, in parallel (the order of the results, and so
-        // of everything after, is the plan's).
-        let checks: Vec<_> = {
+        // of everything after, is the plan's) where there are enough to share out: the pool's
+        // threads, once started, spin for a while after the work, and on two cores they took
+        // turns with a one-step run's own compute threads.
+        let check = |r: &PlanRow| {
+            (r.state == State::Fresh).then(|| {
+                let t = Instant::now();
+                (self.cache.check(&r.key), t.elapsed().as_secs_f64())
+            })
+        };
+        let fresh = rows.iter().filter(|r| r.state == State::Fresh).count();
+        let checks: Vec<_> = if fresh >= PARALLEL_CHECKS_FROM {
             use rayon::prelude::*;
-            rows.par_iter()
-                .map(|r| {
-                    (r.state == State::Fresh).then(|| {
-                        let t = Instant::now();
-                        (self.cache.check(&r.key), t.elapsed().as_secs_f64())
-                    })
-                })
-                .collect()
+            rows.par_iter().map(check).collect()
+        } else {
+            rows.iter().map(check).collect()
         };
         for (r, check) in rows.iter().zip(checks) {
             match check {
