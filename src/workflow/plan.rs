@@ -69,9 +69,10 @@ struct Memo {
     codes: BTreeMap<String, CodePrefix>,
 }
 
-/// Closures up to this size ask the file system about each instance (a `stat` or two each)
-/// rather than list the cache's folders, which hold every entry ever kept (a thousand or more
-/// after weeks of work: a millisecond to list, against 60 µs for a one-step closure's stats).
+/// Closures smaller than this ask the file system about each instance (a `stat` or two each)
+/// rather than list the cache's folders, which hold every entry ever kept: 1,361 in this
+/// repository's cache took a millisecond to list, where the forced sweep's whole three-instance
+/// plan now takes 0.2 ms.
 const LISTING_FROM_INSTANCES: usize = 256;
 
 /// Keys and states for `closure` (topologically ordered instance indices). A key whose parts
