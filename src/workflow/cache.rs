@@ -489,6 +489,55 @@ mod tests {
         (key, record)
     }
 
+    /// A listing read from the folders and one never read (small plans) answer alike, for an
+    /// entry and a pointer that exist and for ones that do not; and rewriting an unchanged
+    /// pointer leaves its file untouched, while a changed one is written.
+    #[test]
+    fn listed_and_unread_lookups_agree_and_unchanged_pointers_stay() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path().join("c")).expect("open");
+        let (key, _) = entry(&cache);
+        let mut parts = KeyParts {
+            kind: "demo".into(),
+            version: 1,
+            params: serde_json::json!({}),
+            seed: "s".into(),
+            species: None,
+            code: std::sync::Arc::new(BTreeMap::new()),
+            toolchain: "t".into(),
+            inputs: BTreeMap::new(),
+            data: BTreeMap::new(),
+        };
+        cache.set_pointer("demo/x", &parts).expect("pointer");
+        for listing in [cache.listing(), Listing::unread()] {
+            assert!(cache.contains_listed(&listing, &key));
+            assert!(!cache.contains_listed(&listing, &"0".repeat(64)));
+            assert_eq!(
+                cache.pointer_listed(&listing, "demo/x"),
+                Some(parts.clone())
+            );
+            assert_eq!(cache.pointer_listed(&listing, "demo/y"), None);
+        }
+        let path = dir.path().join("c/state/demo__x.json");
+        let old = SystemTime::now() - Duration::from_secs(3600);
+        File::options()
+            .write(true)
+            .open(&path)
+            .and_then(|f| f.set_modified(old))
+            .expect("age the pointer");
+        let modified = || {
+            fs::metadata(&path)
+                .and_then(|m| m.modified())
+                .expect("mtime")
+        };
+        cache.set_pointer("demo/x", &parts).expect("same pointer");
+        assert_eq!(modified(), old, "an unchanged pointer is not rewritten");
+        parts.version = 2;
+        cache.set_pointer("demo/x", &parts).expect("new pointer");
+        assert_ne!(modified(), old);
+        assert_eq!(cache.pointer("demo/x"), Some(parts));
+    }
+
     /// A second store under an existing key keeps the entry but takes the new measurements
     /// (a forced accuracy step re-measures; its report must show the new timings).
     #[test]
