@@ -11,8 +11,9 @@ fn main() {
     std::process::exit(buckle::cli::main(buckle::paper::app(), std::env::args_os()));
 }
 
-/// Transparent huge pages off for this process (and the `git` it starts), as the binary's
-/// choice beside its allocator's. mimalloc asks for huge pages, so the first touch of each
+/// Transparent huge pages off for this process and its children (`git`, Slurm's commands),
+/// as the binary's choice beside its allocator's. mimalloc asks for huge pages (its
+/// `MIMALLOC_ALLOW_THP=0` does the same as this), so the first touch of each
 /// 2 MiB of fresh heap zeroes all of it: `perf record` put a sixth of a no-op run's CPU in the
 /// kernel's `folio_zero_user` under mimalloc's page set-up, for runs that use a few MB. With
 /// 4 KiB pages (A/B, alternating, 60 runs each) a no-op took 8.4 ms against 9.4 ms and the
@@ -23,7 +24,9 @@ fn small_pages() {
     // SAFETY: PR_SET_THP_DISABLE takes integers only and touches no memory of ours; on a
     // kernel without it the call fails and nothing changes.
     unsafe {
-        libc::prctl(libc::PR_SET_THP_DISABLE, 1, 0, 0, 0);
+        // the kernel reads the arguments as unsigned longs
+        let (on, unused): (libc::c_ulong, libc::c_ulong) = (1, 0);
+        libc::prctl(libc::PR_SET_THP_DISABLE, on, unused, unused, unused);
     }
 }
 

@@ -377,6 +377,11 @@ mod tests {
         assert_eq!(parts.key_after(&prefix), parts.key());
         let whole = parts.key();
         parts.code = Arc::new((*code).clone());
+        assert_eq!(
+            parts.key_after(&prefix),
+            whole,
+            "an equal map in another Arc"
+        );
         Arc::make_mut(&mut parts.code).insert("src/new.rs".into(), "1".into());
         assert_ne!(
             parts.key_after(&prefix),

@@ -58,16 +58,9 @@ pub fn data_hash(
     Ok(h)
 }
 
-/// What an earlier `plan` of the same engine computed: instance → (key parts, key), and each
-/// kind's code map with its hashed key prefix (a kind's code is fixed for the process).
+/// Instance → (key parts, key) computed by an earlier `plan` of the same engine.
 #[derive(Debug, Default)]
-pub struct KeyMemo(Mutex<Memo>);
-
-#[derive(Debug, Default)]
-struct Memo {
-    keys: BTreeMap<usize, (KeyParts, String)>,
-    codes: BTreeMap<String, CodePrefix>,
-}
+pub struct KeyMemo(Mutex<BTreeMap<usize, (KeyParts, String)>>);
 
 /// Closures smaller than this ask the file system about each instance (a `stat` or two each)
 /// rather than list the cache's folders, which hold every entry ever kept: 1,361 in this
@@ -93,7 +86,10 @@ pub fn plan(
         .0
         .lock()
         .map_err(|_| Error::failed("key memo poisoned"))?;
-    let Memo { keys: known, codes } = &mut *guard;
+    let known = &mut *guard;
+    // Each kind's code map and its hashed key prefix, once per kind and plan (not kept across
+    // plans: the memo then holds nothing a changed registry could make stale).
+    let mut codes: BTreeMap<&str, CodePrefix> = BTreeMap::new();
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
     let mut memo = BTreeMap::new();
     let mut stat = StatCache::open(cache.root().join("stat.json"));
@@ -129,7 +125,7 @@ pub fn plan(
             })
             .collect();
         let prefix = codes
-            .entry(step.kind.clone())
+            .entry(step.kind.as_str())
             .or_insert_with(|| CodePrefix::new(Arc::new(kind.code())));
         let parts = KeyParts {
             kind: step.kind.clone(),

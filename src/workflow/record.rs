@@ -202,6 +202,17 @@ mod tests {
         assert_eq!(last.run_id, run_id(1_004, 1));
         let names = std::fs::read_dir(dir.path()).unwrap().count();
         assert_eq!(names, 4, "three runs and last.json, no link left behind");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            let newest = std::fs::metadata(dir.path().join(format!("{}.json", run_id(1_004, 1))));
+            let last = std::fs::metadata(dir.path().join("last.json")).unwrap();
+            assert_eq!(
+                last.ino(),
+                newest.unwrap().ino(),
+                "last.json is the newest run file"
+            );
+        }
     }
 
     #[test]
