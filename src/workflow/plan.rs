@@ -82,11 +82,10 @@ pub fn plan(
     forced: &BTreeSet<usize>,
     memo: &KeyMemo,
 ) -> Result<Vec<PlanRow>> {
-    let mut guard = memo
+    let mut known = memo
         .0
         .lock()
         .map_err(|_| Error::failed("key memo poisoned"))?;
-    let known = &mut *guard;
     // Each kind's code map and its hashed key prefix, once per kind and plan (not kept across
     // plans: the memo then holds nothing a changed registry could make stale).
     let mut codes: BTreeMap<&str, CodePrefix> = BTreeMap::new();
