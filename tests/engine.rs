@@ -636,3 +636,106 @@ fn the_environment_loads_only_for_a_step_that_reads_it() {
     assert!(o.errors.is_empty(), "{:?}", o.errors);
     assert_eq!(loads(), 2, "the step that reads it loads it");
 }
+
+static TABLE_BUILDS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// A table built from its record only when read (`StepOutput::table_deferred`), counted.
+struct Deferred;
+impl StepKind for Deferred {
+    type Params = SourceParams;
+    type Output = f64;
+    const NAME: &'static str = "deferred";
+    const VERSION: u32 = 1;
+    fn run(p: &SourceParams, _: &StepContext) -> buckle::Result<StepOutput<f64>> {
+        let v = p.value;
+        Ok(StepOutput::new(v).table_deferred("tab", move || {
+            TABLE_BUILDS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            DataFrame::new(2, vec![Column::new("x".into(), vec![v, 2.0 * v])])
+                .map_err(|e| buckle::Error::failed(e.to_string()))
+        }))
+    }
+}
+
+/// Sums the deferred table of its input `t`.
+struct ReadsTable;
+impl StepKind for ReadsTable {
+    type Params = SumParams;
+    type Output = f64;
+    const NAME: &'static str = "reads_table";
+    const VERSION: u32 = 1;
+    fn run(_: &SumParams, ctx: &StepContext) -> buckle::Result<StepOutput<f64>> {
+        let table = ctx
+            .input_artifact("t")?
+            .table("tab")
+            .map_err(buckle::Error::failed)?;
+        let x = table
+            .column("x")
+            .map_err(|e| buckle::Error::failed(e.to_string()))?;
+        let x = x.f64().map_err(|e| buckle::Error::failed(e.to_string()))?;
+        Ok(StepOutput::new(x.iter().flatten().sum::<f64>()))
+    }
+}
+
+/// A deferred table is built for a new entry (and stored whole), for a dependant that reads
+/// it, and never for a forced rerun whose entry exists (issue 16: the forced sweep built its
+/// snapshot table only to drop it).
+#[test]
+fn a_deferred_table_is_built_only_when_stored_or_read() {
+    let p = Project::new("");
+    let workflow = "seed: 1\nsteps:\n  - id: t\n    kind: deferred\n    params: {value: 3.0}\n  \
+                    - id: u\n    kind: reads_table\n    needs: [t]\n";
+    let mut r = registry();
+    r.register::<Deferred>().register::<ReadsTable>();
+    let engine = || {
+        let spec = Spec::parse("workflow.yaml", workflow, &r).expect("parse");
+        Engine::new(
+            r.clone(),
+            spec,
+            &[],
+            p.path().join("cache"),
+            p.path().join("data"),
+            Arc::new(()),
+        )
+        .expect("engine")
+    };
+    let builds = || TABLE_BUILDS.load(std::sync::atomic::Ordering::SeqCst);
+    let o = engine().run(&["t".to_string()], 2).expect("run");
+    assert!(o.errors.is_empty(), "{:?}", o.errors);
+    assert_eq!(builds(), 1, "built to be stored");
+    let key = o.rows[0].key.clone();
+    let mut forced = engine();
+    forced.force("t").expect("force");
+    let o = forced.run(&["t".to_string()], 2).expect("run");
+    assert_eq!(o.record.steps[0].outcome, Outcome::Ran);
+    assert_eq!(
+        builds(),
+        1,
+        "a forced rerun of a cached entry builds nothing"
+    );
+    let stored = engine().cache.load(&key).expect("load");
+    let x = stored.table("tab").expect("stored table");
+    let stored_x: Vec<f64> = x
+        .column("x")
+        .unwrap()
+        .f64()
+        .unwrap()
+        .iter()
+        .flatten()
+        .collect();
+    assert_eq!(stored_x, [3.0, 6.0]);
+    let mut both = engine();
+    both.force("t").expect("force");
+    both.force("u").expect("force");
+    let o = both.run(&["u".to_string()], 2).expect("run");
+    assert!(o.errors.is_empty(), "{:?}", o.errors);
+    assert_eq!(builds(), 2, "built once more, for the dependant");
+    let u = o.artifacts.get("u").expect("u ran");
+    assert_eq!(u.record, serde_json::json!(9.0));
+    let t = o.artifacts.get("t").expect("t ran");
+    assert_eq!(
+        t.table("tab").expect("t's table"),
+        x,
+        "the same table as stored"
+    );
+    assert_eq!(builds(), 2, "and kept, not built again");
+}

@@ -79,7 +79,7 @@ pub fn show(
         .load(&row.key)
         .map_err(|e| Error::failed(format!("show: cache entry of {instance}: {e:?}")))?;
     if let Some(name) = table {
-        let Some(df) = artifact.tables.get(name) else {
+        let Some(df) = artifact.tables.get(name).and_then(|t| t.get().ok()) else {
             let names: Vec<&str> = artifact.tables.keys().map(String::as_str).collect();
             return Err(Error::input(format!(
                 "show: {instance} has no table '{name}' (tables: {})",

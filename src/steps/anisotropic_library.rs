@@ -63,9 +63,8 @@ pub fn libraries(ctx: &StepContext) -> Result<RatioLibraries> {
         .into_iter()
         .map(|r| {
             let table = a
-                .tables
-                .get(&r.table)
-                .ok_or_else(|| Error::failed(format!("input {id}: no table '{}'", r.table)))?;
+                .table(&r.table)
+                .map_err(|why| Error::failed(format!("input {id}: {why}")))?;
             let lib = kirchhoff::decode_library(id, r.library, &r.table, table)?;
             Ok((r.tangential_over_transverse, lib))
         })

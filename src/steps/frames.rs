@@ -458,9 +458,8 @@ fn default_row(
 fn decode_table(ctx: &StepContext, rendered: &RenderedFrames) -> Result<Vec<Vec<Vec<u8>>>> {
     let art = ctx.input_artifact("frames")?;
     let table = art
-        .tables
-        .get("frames")
-        .ok_or_else(|| Error::failed("render_frames wrote no frames table"))?;
+        .table("frames")
+        .map_err(|why| Error::failed(format!("render_frames: {why}")))?;
     let col = table
         .column("png")
         .and_then(|c| c.binary().cloned())

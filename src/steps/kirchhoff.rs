@@ -175,9 +175,8 @@ pub fn library_from_artifact(id: &str, a: &Artifact) -> Result<ProfileLibrary> {
     let record = LibraryRecord::deserialize(&a.record)
         .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))?;
     let table = a
-        .tables
-        .get(PROFILE_TABLE)
-        .ok_or_else(|| Error::failed(format!("input {id}: no table '{PROFILE_TABLE}'")))?;
+        .table(PROFILE_TABLE)
+        .map_err(|why| Error::failed(format!("input {id}: {why}")))?;
     decode_library(id, record, PROFILE_TABLE, table)
 }
 
@@ -296,14 +295,15 @@ impl StepKind for KirchhoffSweep {
             .critical_gamma;
         let gammas = library_gammas(gc, p.first_over_critical, p.length_ratio_max, p.count);
         let lib = profile_library(&gammas, &p.options).map_err(failed)?;
-        let table = profile_table(&lib)?;
         let last = lib.entries.last().map(|e| e.gamma).unwrap_or(f64::NAN);
+        let (count, n) = (lib.entries.len(), lib.n);
         let record = LibraryRecord::of(&lib);
+        // built for a new entry or a dependant only, not for a forced rerun of a cached one
         Ok(StepOutput::new(record)
-            .table(PROFILE_TABLE, table)
-            .result(keys::PROFILE_LIBRARY_N_GAMMA, lib.entries.len())
+            .table_deferred(PROFILE_TABLE, move || profile_table(&lib))
+            .result(keys::PROFILE_LIBRARY_N_GAMMA, count)
             .result(keys::PROFILE_LIBRARY_GAMMA_MAX, last)
-            .result(keys::PROFILE_LIBRARY_SEGMENTS, lib.n))
+            .result(keys::PROFILE_LIBRARY_SEGMENTS, n))
     }
 }
 
@@ -426,7 +426,9 @@ mod tests {
             kind: KirchhoffSweep::NAME.into(),
             record: serde_json::to_value(&record).unwrap(),
             results: Default::default(),
-            tables: [(PROFILE_TABLE.to_string(), back)].into_iter().collect(),
+            tables: [(PROFILE_TABLE.to_string(), back.into())]
+                .into_iter()
+                .collect(),
             notes: vec![],
             measurements: None,
         };

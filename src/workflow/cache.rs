@@ -280,7 +280,7 @@ impl Cache {
                 let df = ParquetReader::new(Cursor::new(bytes))
                     .finish()
                     .map_err(|e| LoadError::Corrupt(format!("{name}: {e}")))?;
-                tables.insert(table.to_string(), df);
+                tables.insert(table.to_string(), df.into());
             }
         }
         Ok(Artifact {
@@ -335,12 +335,15 @@ impl Cache {
             write_synced(&tmp.join(name), &bytes)?;
             files.insert(name.to_string(), hash_hex(&bytes));
         }
-        for (name, df) in &artifact.tables {
+        for (name, table) in &artifact.tables {
             if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
                 return Err(Error::failed(format!(
                     "{instance}: table name '{name}' is not [A-Za-z0-9_]+"
                 )));
             }
+            let df = table.get().map_err(|why| {
+                Error::failed(format!("{instance}: building table {name}: {why}"))
+            })?;
             let mut buf = Vec::new();
             ParquetWriter::new(&mut buf)
                 .finish(&mut df.clone())

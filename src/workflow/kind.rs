@@ -35,7 +35,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::artifact::{Artifact, Measurements, Table};
+use super::artifact::{Artifact, LazyTable, Measurements, Table};
 use super::code;
 use super::context::StepContext;
 use crate::error::{Error, Result};
@@ -46,7 +46,7 @@ pub struct StepOutput<T> {
     /// Entries for `results.json`, dotted keys (`species.x.critical_length_um.median`).
     pub results: BTreeMap<String, Value>,
     /// Large numeric tables, stored as Parquet.
-    pub tables: BTreeMap<String, Table>,
+    pub tables: BTreeMap<String, LazyTable>,
     /// Remarks for the report (skipped species, warnings of a fit).
     pub notes: Vec<String>,
     /// Measurements of the computation itself (wall times): kept out of the cached entry so
@@ -81,6 +81,17 @@ impl<T> StepOutput<T> {
         self
     }
     pub fn table(mut self, name: impl Into<String>, table: Table) -> Self {
+        self.tables.insert(name.into(), LazyTable::ready(table));
+        self
+    }
+    /// A table built only when something reads it (`LazyTable`): for a large table derived
+    /// from the record, which a forced rerun of a cached entry would build for nothing.
+    pub fn table_deferred(
+        mut self,
+        name: impl Into<String>,
+        build: impl Fn() -> Result<Table> + Send + Sync + 'static,
+    ) -> Self {
+        let table = LazyTable::deferred(move || build().map_err(|e| e.to_string()));
         self.tables.insert(name.into(), table);
         self
     }
@@ -312,3 +323,4 @@ fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
     K::Output::deserialize(&a.record)
         .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
 }
+

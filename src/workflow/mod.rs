@@ -34,7 +34,7 @@ pub mod stat_cache;
 pub mod suggest;
 
 pub use app::{App, Report, RunView};
-pub use artifact::{Artifact, Measurements, Summary, Table};
+pub use artifact::{Artifact, LazyTable, Measurements, Summary, Table};
 pub use cache::Cache;
 pub use context::StepContext;
 pub use engine::{Engine, Env, EnvLoader};
