@@ -29,7 +29,7 @@
 //! ```
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -38,6 +38,7 @@ use serde_json::Value;
 use super::artifact::{Artifact, LazyTable, Measurements, Table};
 use super::code;
 use super::context::StepContext;
+use super::key::CodePrefix;
 use crate::error::{Error, Result};
 
 /// What a step returns: its typed record plus optional tables, result keys and notes.
@@ -186,10 +187,17 @@ pub trait DynKind: Send + Sync {
     /// Source file → fingerprint of every library module the kind's code uses (its type's
     /// modules and their transitive imports); empty for kinds defined outside this crate.
     fn code(&self) -> BTreeMap<String, String>;
+    /// [`Self::code`] as a key prefix (`key::CodePrefix`), made once per registered kind: the
+    /// map is a function of the kind's type alone (fingerprints compiled in), and building
+    /// and hashing it for each kind in each plan was a sixth of `buckle plan` (issue 16).
+    fn code_prefix(&self) -> &CodePrefix;
     fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact>;
 }
 
-struct Registered<K>(std::marker::PhantomData<K>);
+struct Registered<K> {
+    code: OnceLock<CodePrefix>,
+    kind: std::marker::PhantomData<K>,
+}
 
 /// Canonical params are JSON, which has no NaN or infinity: serde_json would quietly write
 /// `.nan` as `null`, read back as "absent". Such values are refused instead.
@@ -244,6 +252,10 @@ impl<K: StepKind> DynKind for Registered<K> {
     fn code(&self) -> BTreeMap<String, String> {
         code::closure_files(&code::modules_of_type(std::any::type_name::<K>()))
     }
+    fn code_prefix(&self) -> &CodePrefix {
+        self.code
+            .get_or_init(|| CodePrefix::new(Arc::new(self.code())))
+    }
     fn run(&self, params: &Value, ctx: &StepContext) -> Result<Artifact> {
         let p = typed::<K>(params).map_err(|e| Error::input(format!("params: {e}")))?;
         let out = K::run(&p, ctx)?;
@@ -272,8 +284,13 @@ pub struct Registry {
 
 impl Registry {
     pub fn register<K: StepKind>(&mut self) -> &mut Self {
-        self.kinds
-            .insert(K::NAME, Arc::new(Registered::<K>(std::marker::PhantomData)));
+        self.kinds.insert(
+            K::NAME,
+            Arc::new(Registered::<K> {
+                code: OnceLock::new(),
+                kind: std::marker::PhantomData,
+            }),
+        );
         self
     }
     pub fn get(&self, name: &str) -> Option<&Arc<dyn DynKind>> {
@@ -324,3 +341,45 @@ fn decode<K: StepKind>(id: &str, a: &Artifact) -> Result<K::Output> {
         .map_err(|e| Error::failed(format!("input {id}: record does not decode: {e}")))
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Named by a module of this crate (its type parameter's), so it has a code map.
+    struct Probe<T>(std::marker::PhantomData<T>);
+    impl StepKind for Probe<crate::workflow::plan::State> {
+        type Params = serde_json::Value;
+        type Output = f64;
+        const NAME: &'static str = "probe";
+        const VERSION: u32 = 1;
+        fn run(_: &Self::Params, _: &StepContext) -> Result<StepOutput<f64>> {
+            Ok(StepOutput::new(1.0))
+        }
+    }
+
+    /// The code prefix is made once per registered kind (the same map, by pointer, on every
+    /// call) and holds that kind's code map; a registry made anew makes its own.
+    #[test]
+    fn a_kinds_code_prefix_is_made_once_and_is_its_code() {
+        type P = Probe<crate::workflow::plan::State>;
+        let mut r = Registry::default();
+        r.register::<P>();
+        let kind = r.get("probe").expect("registered");
+        let (a, b) = (kind.code_prefix().code(), kind.code_prefix().code());
+        assert!(Arc::ptr_eq(&a, &b), "one map for every plan");
+        assert_eq!(*a, kind.code(), "the kind's own code map");
+        assert!(
+            a.keys().any(|f| f.ends_with("workflow/plan.rs")),
+            "the modules its type names, and their imports: {:?}",
+            a.keys().collect::<Vec<_>>()
+        );
+        let mut fresh = Registry::default();
+        fresh.register::<P>();
+        let other = fresh.get("probe").expect("registered").code_prefix().code();
+        assert!(
+            !Arc::ptr_eq(&a, &other),
+            "a new registry's kind keeps its own"
+        );
+        assert_eq!(a, other);
+    }
+}

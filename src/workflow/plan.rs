@@ -2,14 +2,14 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 
 use serde::Serialize;
 
 use super::cache::{Cache, Listing};
 use super::code;
 use super::graph::Graph;
-use super::key::{CodePrefix, KeyParts, hash_hex};
+use super::key::{KeyParts, hash_hex};
 use super::kind::Registry;
 use super::seed::step_seed;
 use super::spec::Spec;
@@ -86,9 +86,6 @@ pub fn plan(
         .0
         .lock()
         .map_err(|_| Error::failed("key memo poisoned"))?;
-    // Each kind's code map and its hashed key prefix, once per kind and plan (not kept across
-    // plans: the memo then holds nothing a changed registry could make stale).
-    let mut codes: BTreeMap<&str, CodePrefix> = BTreeMap::new();
     let mut keys: BTreeMap<usize, String> = BTreeMap::new();
     let mut memo = BTreeMap::new();
     let mut stat = StatCache::open(cache.root().join("stat.json"));
@@ -123,9 +120,8 @@ pub fn plan(
                 )
             })
             .collect();
-        let prefix = codes
-            .entry(step.kind.as_str())
-            .or_insert_with(|| CodePrefix::new(Arc::new(kind.code())));
+        // the kind's code map and its hashed key prefix, kept by the registered kind itself
+        let prefix = kind.code_prefix();
         let parts = KeyParts {
             kind: step.kind.clone(),
             version: kind.version(),
