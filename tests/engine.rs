@@ -739,3 +739,38 @@ fn a_deferred_table_is_built_only_when_stored_or_read() {
     );
     assert_eq!(builds(), 2, "and kept, not built again");
 }
+
+/// `widen` takes the whole workflow's plan made beforehand (`cli::run::execute` makes it
+/// while the run record is written) in place of its own, and an error of that plan is its
+/// error: rows, keys and states are the same either way.
+#[test]
+fn widen_uses_a_whole_plan_made_beforehand() {
+    let p = Project::new(WORKFLOW);
+    let e = p.engine();
+    let targets = ["mid".to_string()];
+    let mut own = e
+        .run_lazy(&targets, 2, &buckle::workflow::Local)
+        .expect("run");
+    e.widen(&mut own, false).expect("widen");
+    let mut given = e
+        .run_lazy(&targets, 2, &buckle::workflow::Local)
+        .expect("run");
+    given.whole_plan = Some(Ok(e.plan(&[]).expect("plan")));
+    e.widen(&mut given, false).expect("widen");
+    let rows = |o: &buckle::workflow::RunOutcome| -> Vec<(String, String, State)> {
+        o.rows
+            .iter()
+            .map(|r| (r.id.clone(), r.key.clone(), r.state))
+            .collect()
+    };
+    assert_eq!(rows(&given), rows(&own));
+    assert!(given.whole_plan.is_none(), "taken");
+    let mut failed = e
+        .run_lazy(&targets, 2, &buckle::workflow::Local)
+        .expect("run");
+    failed.whole_plan = Some(Err(buckle::Error::input(
+        "data/x.csv: row 3, column 2: bad",
+    )));
+    let err = e.widen(&mut failed, false).expect_err("the plan's error");
+    assert!(err.to_string().contains("row 3, column 2"), "{err}");
+}

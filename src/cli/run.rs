@@ -35,7 +35,14 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
         }
     };
     let stamp = stamp.join().unwrap_or_else(|_| (app.stamp)(&project.root));
-    finish(app, &project, &engine, outcome, targets, &stamp)
+    let mut outcome = outcome;
+    let code = finish(app, &project, &engine, &mut outcome, targets, &stamp);
+    // The process exits with this code (`cli::main` is the body of one, `main.rs`), and the
+    // kernel takes its memory back at once: freeing the engine's and the outcome's thousands
+    // of allocations one by one was half a millisecond of a forced sweep. Their files are
+    // closed, and the cache lock released, at exit all the same.
+    std::mem::forget((project, engine, outcome));
+    code
 }
 
 /// A Slurm executor that re-invokes this binary with the same workflow, cache and `--set`
@@ -73,8 +80,23 @@ pub fn execute(
 ) -> Result<(Project, Engine, RunOutcome)> {
     let mut project = Project::locate(common)?;
     let engine = project.engine(common, app, Bind::Run)?;
-    let outcome = engine.run_lazy(targets, jobs(common), executor)?;
-    save_run(&project.runs_dir(), &outcome.record, KEEP_RUNS)?;
+    let mut outcome = engine.run_lazy(targets, jobs(common), executor)?;
+    // A targeted run's products need the whole workflow's plan (`Engine::widen`). It is made
+    // after the run, as `widen` would make it, but while the run record is written (which
+    // mostly waits on fsync, and plans read no run records), on a core the finished steps
+    // left idle: one after the other, they were a tenth of the forced sweep (issue 16).
+    let widening = !targets.is_empty() && outcome.errors.is_empty();
+    let (saved, whole) = std::thread::scope(|scope| {
+        let whole = widening.then(|| scope.spawn(|| engine.plan(&[])));
+        let saved = save_run(&project.runs_dir(), &outcome.record, KEEP_RUNS);
+        let whole = whole.map(|h| {
+            h.join()
+                .unwrap_or_else(|_| Err(Error::failed("the whole workflow's plan panicked")))
+        });
+        (saved, whole)
+    });
+    saved?;
+    outcome.whole_plan = whole;
     Ok((project, engine, outcome))
 }
 
@@ -85,7 +107,7 @@ pub fn finish(
     app: App,
     project: &Project,
     engine: &Engine,
-    mut outcome: RunOutcome,
+    outcome: &mut RunOutcome,
     targets: &[String],
     stamp: &str,
 ) -> Result<i32> {
@@ -110,7 +132,7 @@ pub fn finish(
         return Ok(if input { 2 } else { 1 });
     }
     if !targets.is_empty() {
-        engine.widen(&mut outcome, false)?;
+        engine.widen(outcome, false)?;
     }
     let results_path = project.reports_dir.join("results.json");
     let mut files = vec![results_path.clone()];
@@ -118,7 +140,7 @@ pub fn finish(
         files.push(project.reports_dir.join("index.html"));
     }
     let cache_root = engine.cache.root();
-    let mut products_key = products::key(&outcome, &engine.cache, &engine.overrides, stamp);
+    let mut products_key = products::key(outcome, &engine.cache, &engine.overrides, stamp);
     // also after `--force`: the entries keep their keys and content (`workflow::products`)
     if products::up_to_date(cache_root, &products_key, &files) {
         if crate::workflow::quiet() {
@@ -138,20 +160,20 @@ pub fn finish(
     }
     if !targets.is_empty() {
         // the entries the products are made of, verified now that they are to be made
-        engine.widen(&mut outcome, true)?;
-        products_key = products::key(&outcome, &engine.cache, &engine.overrides, stamp);
+        engine.widen(outcome, true)?;
+        products_key = products::key(outcome, &engine.cache, &engine.overrides, stamp);
     }
     // Written below: until both are, they are the products of no known key.
     products::forget(cache_root);
-    let merged = results::with_provenance(results::merge(&outcome)?, &engine.overrides)?;
+    let merged = results::with_provenance(results::merge(outcome)?, &engine.overrides)?;
     let mut text =
         serde_json::to_string_pretty(&merged).map_err(|e| Error::failed(e.to_string()))?;
     text.push('\n');
     if let Some(report) = app.report {
-        engine.load_all(&mut outcome)?;
+        engine.load_all(outcome)?;
         let view = RunView {
             engine,
-            outcome: &outcome,
+            outcome,
             results: &merged,
             data_dir: &project.data_dir,
         };

@@ -178,12 +178,12 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
         );
     }
     let common = &common;
-    let (project, engine, outcome) = execute(app, common, &[], &crate::workflow::Local)?;
+    let (project, engine, mut outcome) = execute(app, common, &[], &crate::workflow::Local)?;
     let code = finish(
         app,
         &project,
         &engine,
-        outcome,
+        &mut outcome,
         &[],
         &(app.stamp)(&project.root),
     )?;

@@ -25,6 +25,9 @@ pub struct RunOutcome {
     pub summaries: BTreeMap<String, Summary>,
     pub record: RunRecord,
     pub errors: Vec<Error>,
+    /// The whole workflow's plan, if made already (`cli::run::execute` makes it while the run
+    /// record is written); [`Engine::widen`] uses it instead of planning again.
+    pub whole_plan: Option<Result<Vec<PlanRow>>>,
 }
 
 /// Fewer fresh entries than this are checked on the calling thread (a check is a manifest
@@ -56,7 +59,10 @@ impl Engine {
     /// next run that needs it); without, only its row joins — enough for the products key,
     /// which decides whether the summaries are needed at all (`cli::run::finish`).
     pub fn widen(&self, outcome: &mut RunOutcome, verify: bool) -> Result<()> {
-        let rows = self.plan(&[])?;
+        let rows = match outcome.whole_plan.take() {
+            Some(rows) => rows?,
+            None => self.plan(&[])?,
+        };
         let mut listed = BTreeSet::new();
         for r in &rows {
             if outcome.artifacts.contains_key(&r.id) || outcome.summaries.contains_key(&r.id) {
@@ -238,6 +244,7 @@ impl Engine {
             summaries,
             record,
             errors: exec.errors,
+            whole_plan: None,
         })
     }
 
@@ -310,6 +317,7 @@ impl Engine {
             summaries: BTreeMap::new(),
             record,
             errors: exec.errors,
+            whole_plan: None,
         })
     }
 }
