@@ -8,7 +8,7 @@ use super::Common;
 use super::project::{Bind, Project, jobs};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
-use crate::workflow::record::{KEEP_RUNS, save_run};
+use crate::workflow::record::{KEEP_RUNS, prune_runs, run_path, write_run};
 use crate::workflow::slurm::Slurm;
 use crate::workflow::{
     App, Engine, Executor, Local, Outcome, RunOutcome, RunView, products, results,
@@ -85,14 +85,21 @@ pub fn execute(
     // after the run, as `widen` would make it, but while the run record is written (which
     // mostly waits on fsync, and plans read no run records), on a core the finished steps
     // left idle: one after the other, they were a tenth of the forced sweep (issue 16).
+    // The oldest run file is unlinked there too (`prune_runs` keeps the same files whether
+    // the new one is written yet or not).
     let widening = !targets.is_empty() && outcome.errors.is_empty();
+    let runs = project.runs_dir();
+    let newest = run_path(&runs, &outcome.record.run_id);
     let (saved, whole) = std::thread::scope(|scope| {
-        let whole = widening.then(|| scope.spawn(|| engine.plan(&[])));
-        let saved = save_run(&project.runs_dir(), &outcome.record, KEEP_RUNS);
-        let whole = whole.map(|h| {
-            h.join()
-                .unwrap_or_else(|_| Err(Error::failed("the whole workflow's plan panicked")))
+        let helper = scope.spawn(|| {
+            let whole = widening.then(|| engine.plan(&[]));
+            prune_runs(&runs, KEEP_RUNS, &newest);
+            whole
         });
+        let saved = write_run(&runs, &outcome.record);
+        let whole = helper
+            .join()
+            .unwrap_or_else(|_| Some(Err(Error::failed("the whole workflow's plan panicked"))));
         (saved, whole)
     });
     saved?;

@@ -9,13 +9,20 @@ use crate::error::Result;
 
 /// Write a file by temp + fsync + rename, so readers never see a partial file.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_renamed(path, bytes)?;
+    sync_dir(path.parent().unwrap_or(Path::new(".")));
+    Ok(())
+}
+
+/// [`atomic_write`] without the directory fsync that makes the rename durable: for a caller
+/// that renames more into the same folder and then syncs it once (`record::write_run`).
+pub(super) fn write_renamed(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir)?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
-    sync_dir(dir);
     Ok(())
 }
 

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::cache::atomic_write;
-use super::files::sync_dir;
+use super::files::{sync_dir, write_renamed};
 use crate::error::{Error, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -72,35 +71,56 @@ pub const KEEP_RUNS: usize = 50;
 /// Save `record` as `<dir>/<run_id>.json` and `<dir>/last.json`, then remove all but the
 /// newest `keep` run files (ids sort chronologically).
 pub fn save_run(dir: &Path, record: &RunRecord, keep: usize) -> Result<()> {
+    let run = write_run(dir, record)?;
+    prune_runs(dir, keep, &run);
+    Ok(())
+}
+
+/// The file of run `run_id` in `dir`.
+pub fn run_path(dir: &Path, run_id: &str) -> PathBuf {
+    dir.join(format!("{run_id}.json"))
+}
+
+/// Write `record` as its run file and make `last.json` that file, both renamed into place
+/// and made durable by one fsync of `dir` (not one per rename). Returns the run file.
+pub fn write_run(dir: &Path, record: &RunRecord) -> Result<PathBuf> {
     let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
-    let run = dir.join(format!("{}.json", record.run_id));
-    atomic_write(&run, &bytes)?;
+    let run = run_path(dir, &record.run_id);
+    write_renamed(&run, &bytes)?;
     point_last_at(dir, &run, &bytes)?;
-    let mut runs = run_files(dir);
-    if runs.len() > keep {
-        let excess = runs.len() - keep;
-        for old in runs.drain(..excess) {
+    sync_dir(dir);
+    Ok(run)
+}
+
+/// Remove all but the newest `keep` run files of `dir`, counting `newest` (the run being
+/// saved) among them and never removing it, whether or not it is written yet: so this may
+/// run beside [`write_run`] (`cli::run` prunes on another thread while the record is
+/// written; unlinking the oldest file took a third of a millisecond) and keeps the same
+/// files either way.
+pub fn prune_runs(dir: &Path, keep: usize, newest: &Path) {
+    let others: Vec<PathBuf> = run_files(dir).into_iter().filter(|p| p != newest).collect();
+    let keep_others = keep.saturating_sub(1);
+    if others.len() > keep_others {
+        for old in &others[..others.len() - keep_others] {
             let _ = std::fs::remove_file(old);
         }
     }
-    Ok(())
 }
 
 /// `last.json` becomes the run file `run` (`bytes`): a hard link renamed over it, so it is
 /// never half-written and costs no second write and fsync of the same bytes (a forced
 /// one-step run spent a millisecond on the two copies). Where the file system has no hard
-/// links, a copy written as the run file was.
+/// links, a copy written as the run file was. The caller syncs `dir`.
 fn point_last_at(dir: &Path, run: &Path, bytes: &[u8]) -> Result<()> {
     let last = dir.join("last.json");
     let link = dir.join(format!(".last-{}.tmp", std::process::id()));
     let _ = std::fs::remove_file(&link);
     let linked = std::fs::hard_link(run, &link).and_then(|()| std::fs::rename(&link, &last));
     if linked.is_ok() {
-        sync_dir(dir);
         return Ok(());
     }
     let _ = std::fs::remove_file(&link);
-    atomic_write(&last, bytes)
+    write_renamed(&last, bytes)
 }
 
 /// The run files of `dir`, oldest first (not `last.json`).
@@ -213,6 +233,44 @@ mod tests {
                 "last.json is the newest run file"
             );
         }
+    }
+
+    /// `prune_runs` beside `write_run`: pruning before the new run's file exists or after,
+    /// the same newest files stay, the new one among them.
+    #[test]
+    fn pruning_before_or_after_the_write_keeps_the_same_runs() {
+        let record = |t: u64| RunRecord {
+            run_id: run_id(1_000 + t, 1),
+            started_unix_s: 1_000 + t,
+            jobs: 1,
+            wall_s: 0.0,
+            steps: vec![],
+            corrupt_entries: vec![],
+            overrides: BTreeMap::new(),
+            source_fingerprint: String::new(),
+        };
+        let kept = |before: bool| {
+            let dir = tempfile::tempdir().unwrap();
+            for t in 0..5 {
+                write_run(dir.path(), &record(t)).unwrap();
+            }
+            let new = record(5);
+            let newest = run_path(dir.path(), &new.run_id);
+            if before {
+                prune_runs(dir.path(), 3, &newest);
+                write_run(dir.path(), &new).unwrap();
+            } else {
+                write_run(dir.path(), &new).unwrap();
+                prune_runs(dir.path(), 3, &newest);
+            }
+            run_files(dir.path())
+                .iter()
+                .map(|p| p.file_stem().unwrap().to_string_lossy().to_string())
+                .collect::<Vec<_>>()
+        };
+        let want = vec![run_id(1_003, 1), run_id(1_004, 1), run_id(1_005, 1)];
+        assert_eq!(kept(true), want);
+        assert_eq!(kept(false), want);
     }
 
     #[test]
