@@ -7,32 +7,29 @@
 
 use rayon::prelude::*;
 
-use super::bending::bending_csv;
+use super::bending::{BendingSample, at_4_decimals, bending_samples};
 use super::spec::SyntheticSpec;
 use crate::analysis::bending::analyze_bending;
 use crate::analysis::comparison::compare_bending_moduli;
 use crate::dataset::schema::{BendingRow, Direction};
 
-/// Parses the generator's own bending.csv text (well formed by construction).
-fn rows(csv: &str) -> Result<Vec<BendingRow>, String> {
-    csv.lines()
-        .skip(1)
-        .map(|line| {
-            let f: Vec<&str> = line.split(',').collect();
-            let num = |k: usize| f[k].parse::<f64>().map_err(|e| format!("{line}: {e}"));
-            Ok(BendingRow {
-                filament: f[0].to_string(),
-                measurement: f[1].to_string(),
-                direction: if f[2] == "push" {
-                    Direction::Push
-                } else {
-                    Direction::Retract
-                },
-                speed_um_s: num(3)?,
-                span_um: num(4)?,
-                deflection_um: num(5)?,
-                pipette_deflection_um: num(6)?,
-            })
+/// The rows a reader of the generator's bending.csv gets, built without writing and parsing
+/// the text (`bending::at_4_decimals`; equal to it, `tests`).
+fn rows(samples: &[BendingSample]) -> Vec<BendingRow> {
+    samples
+        .iter()
+        .map(|r| BendingRow {
+            filament: format!("b{:02}", r.filament),
+            measurement: format!("m{}", r.measurement),
+            direction: if r.push {
+                Direction::Push
+            } else {
+                Direction::Retract
+            },
+            speed_um_s: r.speed_um_s,
+            span_um: r.span_um,
+            deflection_um: at_4_decimals(r.deflection_um),
+            pipette_deflection_um: at_4_decimals(r.pipette_deflection_um),
         })
         .collect()
 }
@@ -50,8 +47,8 @@ pub fn bending_p_values(spec: &SyntheticSpec, n: usize) -> Result<Vec<f64>, Stri
         .map(|r| {
             let seed = spec.seed.wrapping_add(r);
             let fit = |s: &super::spec::SpeciesSpec| {
-                let (csv, _) = bending_csv(seed, k, &spec.scenes.bending, s);
-                analyze_bending(&rows(&csv)?, k).map_err(|e| e.to_string())
+                let (samples, _) = bending_samples(seed, k, &spec.scenes.bending, s);
+                analyze_bending(&rows(&samples), k).map_err(|e| e.to_string())
             };
             let (a, b) = (&spec.species[0], &spec.species[1]);
             let (fa, fb) = (fit(a)?, fit(b)?);
@@ -83,5 +80,64 @@ mod tests {
             .unwrap()
             .install(|| bending_p_values(&spec, 12).unwrap());
         assert_eq!(p, one);
+    }
+
+    /// The rows built without text are those a reader of the written bending.csv gets, bit
+    /// for bit, for both species over several replicate seeds.
+    #[test]
+    fn rows_equal_the_written_and_parsed_csv() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/synthetic.yaml");
+        let spec = read_spec(&path).unwrap();
+        let k = spec.pipette.spring_constant_nN_per_um;
+        let parse = |csv: &str| -> Vec<BendingRow> {
+            csv.lines()
+                .skip(1)
+                .map(|line| {
+                    let f: Vec<&str> = line.split(',').collect();
+                    let num = |i: usize| f[i].parse::<f64>().unwrap();
+                    BendingRow {
+                        filament: f[0].to_string(),
+                        measurement: f[1].to_string(),
+                        direction: if f[2] == "push" {
+                            Direction::Push
+                        } else {
+                            Direction::Retract
+                        },
+                        speed_um_s: num(3),
+                        span_um: num(4),
+                        deflection_um: num(5),
+                        pipette_deflection_um: num(6),
+                    }
+                })
+                .collect()
+        };
+        let bits = |r: &BendingRow| {
+            (
+                r.filament.clone(),
+                r.measurement.clone(),
+                r.direction == Direction::Push,
+                [
+                    r.speed_um_s,
+                    r.span_um,
+                    r.deflection_um,
+                    r.pipette_deflection_um,
+                ]
+                .map(f64::to_bits),
+            )
+        };
+        let mut compared = 0;
+        for seed in [1, 2, 3, 17, 200] {
+            for s in &spec.species {
+                let (csv, _) = super::super::bending::bending_csv(seed, k, &spec.scenes.bending, s);
+                let (samples, _) = bending_samples(seed, k, &spec.scenes.bending, s);
+                let (a, b) = (rows(&samples), parse(&csv));
+                assert_eq!(a.len(), b.len());
+                for (x, y) in a.iter().zip(&b) {
+                    assert_eq!(bits(x), bits(y));
+                }
+                compared += a.len();
+            }
+        }
+        assert!(compared > 1000, "{compared} rows");
     }
 }
