@@ -178,6 +178,10 @@ pub fn render_frame(
     let p = cam.pixel_size_um;
     let mut transmission = vec![1.0f64; w * h];
     let mut d2 = vec![f64::INFINITY; w * h];
+    // pixel centres, the same values as computed in the loop they replace
+    let xs: Vec<f64> = (0..w)
+        .map(|i| frame.origin_um[0] + (i as f64 + 0.5) * p)
+        .collect();
     for band in &frame.bands {
         let a = 0.5 * band.width_um;
         let reach = a + 4.0 * cam.psf_sigma_um;
@@ -197,13 +201,9 @@ pub fn render_frame(
             let j1 = (((hi_y - frame.origin_um[1]) / p).ceil().max(0.0) as usize).min(h);
             for j in j0..j1 {
                 let y = frame.origin_um[1] + (j as f64 + 0.5) * p;
-                for i in i0..i1 {
-                    let x = frame.origin_um[0] + (i as f64 + 0.5) * p;
-                    let d = segment_distance2([x, y], seg[0], seg[1]);
-                    let cell = &mut d2[j * w + i];
-                    if d < *cell {
-                        *cell = d;
-                    }
+                let row = j * w;
+                if i0 < i1 {
+                    nearest_in_row(&mut d2[row + i0..row + i1], &xs[i0..i1], y, seg[0], seg[1]);
                 }
             }
         }
@@ -224,20 +224,121 @@ pub fn render_frame(
                 * transmission[j * w + i];
             let z: f64 = rng.sample(StandardNormal);
             let electrons = lambda + lambda.max(0.0).sqrt() * z;
-            out.push(
-                (electrons / cam.electrons_per_level)
-                    .round()
-                    .clamp(0.0, 255.0) as u8,
-            );
+            out.push(grey_level(electrons / cam.electrons_per_level));
         }
     }
     Ok(out)
+}
+
+/// `d2[k] = min(d2[k], |(xs[k], y) − segment ab|²)` along one row of pixels: the inner loop
+/// of [`render_frame`], a third of a frame's time. Compiled for AVX2 where the CPU has it: four
+/// pixels are one vector, and vector subtractions, products, divisions, minima and maxima
+/// round exactly as the scalar ones (no FMA is enabled, and Rust never contracts), so the
+/// frame is the same byte for byte (`the_vector_row_is_the_scalar_row` checks it).
+fn nearest_in_row(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { nearest_in_row_avx2(d2, xs, y, a, b) };
+        return;
+    }
+    nearest_in_row_body(d2, xs, y, a, b);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn nearest_in_row_avx2(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
+    nearest_in_row_body(d2, xs, y, a, b);
+}
+
+#[inline(always)]
+fn nearest_in_row_body(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
+    for (cell, &x) in d2.iter_mut().zip(xs) {
+        let d = segment_distance2([x, y], a, b);
+        *cell = if d < *cell { d } else { *cell };
+    }
+}
+
+/// `v.round().clamp(0.0, 255.0) as u8` (round half away from zero; NaN and below zero give
+/// 0), without the library call `round` is on baseline x86-64: t = ⌊v⌋ by the truncating
+/// cast, v − t is exact there (Sterbenz), and a half or more rounds up.
+#[inline]
+fn grey_level(v: f64) -> u8 {
+    if v.is_nan() || v <= 0.0 {
+        return 0;
+    }
+    if v >= 255.0 {
+        return 255;
+    }
+    let t = v as u32;
+    (t + u32::from(v - f64::from(t) >= 0.5)) as u8
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    /// The grey level without `round` is the one with it, on every value that matters: a
+    /// million draws over and beyond 0..255, every half-integer and its neighbours, the
+    /// signed zeros, infinities and NaN.
+    #[test]
+    fn grey_levels_equal_rounding_and_clamping() {
+        use rand::RngExt;
+        let want = |v: f64| v.round().clamp(0.0, 255.0) as u8;
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut values: Vec<f64> = (0..1_000_000)
+            .map(|_| rng.random_range(-20.0..300.0))
+            .collect();
+        for k in -4..=520 {
+            let half = k as f64 * 0.5;
+            values.extend([half, half.next_up(), half.next_down()]);
+        }
+        values.extend([
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1e-300,
+        ]);
+        for v in values {
+            assert_eq!(grey_level(v), want(v), "{v:e}");
+        }
+    }
+
+    /// The AVX2 row is the scalar row bit for bit, on segments of every orientation, a
+    /// degenerate one included, with rows of any length (vector tails).
+    #[test]
+    fn the_vector_row_is_the_scalar_row() {
+        use rand::RngExt;
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..2_000 {
+            let n = rng.random_range(1..40);
+            let xs: Vec<f64> = (0..n).map(|i| -3.0 + (i as f64 + 0.5) * 0.75).collect();
+            let a = [rng.random_range(-5.0..25.0), rng.random_range(-5.0..5.0)];
+            let b = if rng.random_range(0..10) == 0 {
+                a
+            } else {
+                [rng.random_range(-5.0..25.0), rng.random_range(-5.0..5.0)]
+            };
+            let y = rng.random_range(-6.0..6.0);
+            let start: Vec<f64> = (0..n)
+                .map(|_| {
+                    if rng.random() {
+                        f64::INFINITY
+                    } else {
+                        rng.random_range(0.0..30.0)
+                    }
+                })
+                .collect();
+            let (mut fast, mut slow) = (start.clone(), start);
+            nearest_in_row(&mut fast, &xs, y, a, b);
+            nearest_in_row_body(&mut slow, &xs, y, a, b);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&slow));
+        }
+    }
 
     fn camera() -> Camera {
         Camera {
