@@ -8,7 +8,7 @@ use super::Common;
 use super::project::{Bind, Project, jobs};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
-use crate::workflow::record::{KEEP_RUNS, prune_runs, run_path, write_run};
+use crate::workflow::record::{KEEP_RUNS, prune_runs, write_run};
 use crate::workflow::slurm::Slurm;
 use crate::workflow::{
     App, Engine, Executor, Local, Outcome, RunOutcome, RunView, products, results,
@@ -35,12 +35,14 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
         }
     };
     let stamp = stamp.join().unwrap_or_else(|_| (app.stamp)(&project.root));
-    let mut outcome = outcome;
+    let (mut engine, mut outcome) = (engine, outcome);
     let code = finish(app, &project, &engine, &mut outcome, targets, &stamp);
     // The process exits with this code (`cli::main` is the body of one, `main.rs`), and the
     // kernel takes its memory back at once: freeing the engine's and the outcome's thousands
-    // of allocations one by one was half a millisecond of a forced sweep. Their files are
-    // closed, and the cache lock released, at exit all the same.
+    // of allocations one by one was half a millisecond of a forced sweep. The cache lock is
+    // let go of first, so that a second call in one process would not wait on its own lock;
+    // nothing else they own does anything when dropped.
+    engine.release_lock();
     std::mem::forget((project, engine, outcome));
     code
 }
@@ -85,21 +87,20 @@ pub fn execute(
     // after the run, as `widen` would make it, but while the run record is written (which
     // mostly waits on fsync, and plans read no run records), on a core the finished steps
     // left idle: one after the other, they were a tenth of the forced sweep (issue 16).
-    // The oldest run file is unlinked there too (`prune_runs` keeps the same files whether
-    // the new one is written yet or not).
+    // Once the record is written, the oldest run file is unlinked on a thread of its own too.
     let widening = !targets.is_empty() && outcome.errors.is_empty();
     let runs = project.runs_dir();
-    let newest = run_path(&runs, &outcome.record.run_id);
     let (saved, whole) = std::thread::scope(|scope| {
-        let helper = scope.spawn(|| {
-            let whole = widening.then(|| engine.plan(&[]));
-            prune_runs(&runs, KEEP_RUNS, &newest);
-            whole
-        });
+        let plan = widening.then(|| scope.spawn(|| engine.plan(&[])));
         let saved = write_run(&runs, &outcome.record);
-        let whole = helper
-            .join()
-            .unwrap_or_else(|_| Some(Err(Error::failed("the whole workflow's plan panicked"))));
+        if let Ok(newest) = &saved {
+            let (runs, newest) = (&runs, newest.clone());
+            scope.spawn(move || prune_runs(runs, KEEP_RUNS, &newest));
+        }
+        let whole = plan.map(|h| {
+            h.join()
+                .unwrap_or_else(|_| Err(Error::failed("the whole workflow's plan panicked")))
+        });
         (saved, whole)
     });
     saved?;

@@ -79,7 +79,7 @@ pub fn show(
         .load(&row.key)
         .map_err(|e| Error::failed(format!("show: cache entry of {instance}: {e:?}")))?;
     if let Some(name) = table {
-        let Some(df) = artifact.tables.get(name).and_then(|t| t.get().ok()) else {
+        let Some(table) = artifact.tables.get(name) else {
             let names: Vec<&str> = artifact.tables.keys().map(String::as_str).collect();
             return Err(Error::input(format!(
                 "show: {instance} has no table '{name}' (tables: {})",
@@ -90,7 +90,10 @@ pub fn show(
                 }
             )));
         };
-        let mut df = df.clone();
+        let mut df = table
+            .get()
+            .map_err(|why| Error::failed(format!("show: {instance}, table '{name}': {why}")))?
+            .clone();
         match out {
             Some(path) => {
                 let file = std::fs::File::create(path)

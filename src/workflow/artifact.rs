@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -52,11 +52,12 @@ pub struct Summary {
 #[derive(Clone)]
 pub struct LazyTable(Arc<LazyInner>);
 
-type Build = Box<dyn Fn() -> Result<Table, String> + Send + Sync>;
+type Build = Box<dyn FnOnce() -> Result<Table, String> + Send>;
 
 struct LazyInner {
     table: OnceLock<Result<Table, String>>,
-    build: Option<Build>,
+    /// Taken by the one build, so what it was made from is freed once the table exists.
+    build: Mutex<Option<Build>>,
 }
 
 impl LazyTable {
@@ -64,15 +65,15 @@ impl LazyTable {
     pub fn ready(table: Table) -> Self {
         LazyTable(Arc::new(LazyInner {
             table: OnceLock::from(Ok(table)),
-            build: None,
+            build: Mutex::new(None),
         }))
     }
 
     /// A table that `build` makes on first use (at most once; its error is kept and repeated).
-    pub fn deferred(build: impl Fn() -> Result<Table, String> + Send + Sync + 'static) -> Self {
+    pub fn deferred(build: impl FnOnce() -> Result<Table, String> + Send + 'static) -> Self {
         LazyTable(Arc::new(LazyInner {
             table: OnceLock::new(),
-            build: Some(Box::new(build)),
+            build: Mutex::new(Some(Box::new(build))),
         }))
     }
 
@@ -81,9 +82,13 @@ impl LazyTable {
         let inner = &self.0;
         inner
             .table
-            .get_or_init(|| match &inner.build {
-                Some(build) => build(),
-                None => Err("a table without a builder".to_string()),
+            .get_or_init(|| {
+                let build = inner.build.lock().ok().and_then(|mut b| b.take());
+                match build {
+                    Some(build) => build(),
+                    // only after a builder panicked (a bug, reported as the step's failure)
+                    None => Err("its builder failed".to_string()),
+                }
             })
             .as_ref()
             .map_err(Clone::clone)
@@ -101,11 +106,11 @@ impl From<Table> for LazyTable {
     }
 }
 
-/// Equal when both build and the tables are equal (or both fail alike): comparing artifacts
-/// compares what they hold, however it was made.
+/// Equal when both build and the tables are equal, however each was made; a table that
+/// fails to build equals nothing, itself included, so a comparison never passes unchecked.
 impl PartialEq for LazyTable {
     fn eq(&self, other: &Self) -> bool {
-        self.get() == other.get()
+        matches!((self.get(), other.get()), (Ok(a), Ok(b)) if a == b)
     }
 }
 
@@ -173,6 +178,7 @@ mod tests {
         let failing = LazyTable::deferred(|| Err("no snapshots".to_string()));
         assert_eq!(failing.get().unwrap_err(), "no snapshots");
         assert_eq!(failing.get().unwrap_err(), "no snapshots");
+        assert_ne!(failing, failing.clone(), "a failed table equals nothing");
         let artifact = Artifact {
             kind: "k".into(),
             record: Value::Null,

@@ -170,6 +170,12 @@ impl Engine {
         self.lock.is_some()
     }
 
+    /// Let go of the cache lock now (if the engine holds it), not when the engine is dropped:
+    /// for a caller that will not drop it (`cli::run`, about to exit).
+    pub fn release_lock(&mut self) {
+        self.lock = None;
+    }
+
     /// Apply `--set STEP.PARAM=VALUE` (VALUE is read as YAML: `3`, `0.5`, `true`, `[1, 2]`).
     pub fn set_param(&mut self, assignment: &str) -> Result<()> {
         let bad = || Error::input(format!("--set '{assignment}': expected STEP.PARAM=VALUE"));

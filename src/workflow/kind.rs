@@ -90,7 +90,7 @@ impl<T> StepOutput<T> {
     pub fn table_deferred(
         mut self,
         name: impl Into<String>,
-        build: impl Fn() -> Result<Table> + Send + Sync + 'static,
+        build: impl FnOnce() -> Result<Table> + Send + 'static,
     ) -> Self {
         let table = LazyTable::deferred(move || build().map_err(|e| e.to_string()));
         self.tables.insert(name.into(), table);

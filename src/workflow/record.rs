@@ -69,7 +69,7 @@ pub struct RunRecord {
 pub const KEEP_RUNS: usize = 50;
 
 /// Save `record` as `<dir>/<run_id>.json` and `<dir>/last.json`, then remove all but the
-/// newest `keep` run files (ids sort chronologically).
+/// newest `keep` run files (ids sort chronologically; the one just written always stays).
 pub fn save_run(dir: &Path, record: &RunRecord, keep: usize) -> Result<()> {
     let run = write_run(dir, record)?;
     prune_runs(dir, keep, &run);
@@ -82,7 +82,10 @@ pub fn run_path(dir: &Path, run_id: &str) -> PathBuf {
 }
 
 /// Write `record` as its run file and make `last.json` that file, both renamed into place
-/// and made durable by one fsync of `dir` (not one per rename). Returns the run file.
+/// and made durable by one fsync of `dir` (not one per rename). Returns the run file. A
+/// crash before that fsync may keep either rename without the other; readers take neither
+/// file on trust (`recent_durations` skips what does not decode, and last.json is only ever
+/// a copy of a run file).
 pub fn write_run(dir: &Path, record: &RunRecord) -> Result<PathBuf> {
     let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
     let run = run_path(dir, &record.run_id);
@@ -93,10 +96,9 @@ pub fn write_run(dir: &Path, record: &RunRecord) -> Result<PathBuf> {
 }
 
 /// Remove all but the newest `keep` run files of `dir`, counting `newest` (the run being
-/// saved) among them and never removing it, whether or not it is written yet: so this may
-/// run beside [`write_run`] (`cli::run` prunes on another thread while the record is
-/// written; unlinking the oldest file took a third of a millisecond) and keeps the same
-/// files either way.
+/// saved) among them and never removing it, whether or not it is written yet, so the same
+/// files stay either way (`cli::run` prunes on a thread of its own once the record is
+/// written: unlinking the oldest file took a third of a millisecond).
 pub fn prune_runs(dir: &Path, keep: usize, newest: &Path) {
     let others: Vec<PathBuf> = run_files(dir).into_iter().filter(|p| p != newest).collect();
     let keep_others = keep.saturating_sub(1);

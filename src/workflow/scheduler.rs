@@ -240,7 +240,16 @@ impl Job {
                     pool.install(|| {
                         let base = memory::reset_peak();
                         let r = catch_unwind(AssertUnwindSafe(|| {
-                            self.kind.run(&self.params, &self.ctx)
+                            let a = self.kind.run(&self.params, &self.ctx)?;
+                            // A new entry's deferred tables are built here, in the step's
+                            // measured time, CPU and memory, as if the step had built them;
+                            // a forced rerun of a cached entry skips them (`LazyTable`).
+                            if !self.cache.contains(&self.key) {
+                                for table in a.tables.values() {
+                                    let _ = table.get();
+                                }
+                            }
+                            Ok(a)
                         }));
                         peak_bytes = memory::peak_since(base);
                         r
