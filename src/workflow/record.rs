@@ -195,21 +195,25 @@ pub fn civil_from_days(days: i64) -> (i64, u32, u32) {
 mod tests {
     use super::*;
 
+    /// An empty record of a run started at second 1000 + t.
+    fn record_at(t: u64) -> RunRecord {
+        RunRecord {
+            run_id: run_id(1_000 + t, 1),
+            started_unix_s: 1_000 + t,
+            jobs: 1,
+            wall_s: 0.0,
+            steps: vec![],
+            corrupt_entries: vec![],
+            overrides: BTreeMap::new(),
+            source_fingerprint: String::new(),
+        }
+    }
+
     #[test]
     fn the_history_keeps_the_newest_runs_and_last() {
         let dir = tempfile::tempdir().unwrap();
         for t in 0..5u64 {
-            let r = RunRecord {
-                run_id: run_id(1_000 + t, 1),
-                started_unix_s: 1_000 + t,
-                jobs: 1,
-                wall_s: 0.0,
-                steps: vec![],
-                corrupt_entries: vec![],
-                overrides: BTreeMap::new(),
-                source_fingerprint: String::new(),
-            };
-            save_run(dir.path(), &r, 3).unwrap();
+            save_run(dir.path(), &record_at(t), 3).unwrap();
         }
         let kept: Vec<String> = run_files(dir.path())
             .iter()
@@ -241,16 +245,7 @@ mod tests {
     /// the same newest files stay, the new one among them.
     #[test]
     fn pruning_before_or_after_the_write_keeps_the_same_runs() {
-        let record = |t: u64| RunRecord {
-            run_id: run_id(1_000 + t, 1),
-            started_unix_s: 1_000 + t,
-            jobs: 1,
-            wall_s: 0.0,
-            steps: vec![],
-            corrupt_entries: vec![],
-            overrides: BTreeMap::new(),
-            source_fingerprint: String::new(),
-        };
+        let record = record_at;
         let kept = |before: bool| {
             let dir = tempfile::tempdir().unwrap();
             for t in 0..5 {
