@@ -145,18 +145,13 @@ fn darkness(pixels: &[u8], w: usize, h: usize, smoothing_px: f64) -> Darkness {
             (1.0 - f64::from(v) / i0.max(1.0)) as f32
         })
         .collect();
-    let img: ImageBuffer<Luma<f32>, Vec<f32>> = ImageBuffer::from_raw(w as u32, h as u32, raw)
-        .unwrap_or_else(|| ImageBuffer::new(w as u32, h as u32));
-    let smooth = if smoothing_px > 0.0 {
-        imageproc::filter::gaussian_blur_f32(&img, smoothing_px as f32)
+    // imageproc's `gaussian_blur_f32`, bit for bit (`blur`)
+    let d = if smoothing_px > 0.0 {
+        super::blur::gaussian_blur(&raw, w, h, smoothing_px as f32)
     } else {
-        img
+        raw
     };
-    Darkness {
-        w,
-        h,
-        d: smooth.into_raw(),
-    }
+    Darkness { w, h, d }
 }
 
 #[derive(PartialEq)]

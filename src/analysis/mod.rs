@@ -8,6 +8,7 @@
 #![allow(non_snake_case)]
 
 pub mod bending;
+mod blur;
 pub mod buckling_logistic;
 pub mod calibration;
 pub mod comparison;
