@@ -470,6 +470,17 @@ mod tests {
     use super::*;
     use std::time::{Duration, SystemTime};
 
+    /// Sets `path`'s modification time an hour back; returns it.
+    fn backdate(path: &Path) -> SystemTime {
+        let old = SystemTime::now() - Duration::from_secs(3600);
+        File::options()
+            .write(true)
+            .open(path)
+            .and_then(|f| f.set_modified(old))
+            .expect("backdate the file");
+        old
+    }
+
     fn entry(cache: &Cache) -> (String, PathBuf) {
         let key = "k".repeat(64);
         let artifact = Artifact {
@@ -483,12 +494,7 @@ mod tests {
         cache.store(&key, "demo", &artifact).expect("store");
         let record = cache.entry_dir(&key).join(RECORD_FILE);
         // written long ago: not racily clean once hashed
-        let old = SystemTime::now() - Duration::from_secs(3600);
-        File::options()
-            .write(true)
-            .open(&record)
-            .and_then(|f| f.set_modified(old))
-            .expect("age the file");
+        backdate(&record);
         (key, record)
     }
 
@@ -522,12 +528,7 @@ mod tests {
             assert_eq!(cache.pointer_listed(&listing, "demo/y"), None);
         }
         let path = dir.path().join("c/state/demo__x.json");
-        let old = SystemTime::now() - Duration::from_secs(3600);
-        File::options()
-            .write(true)
-            .open(&path)
-            .and_then(|f| f.set_modified(old))
-            .expect("age the pointer");
+        let old = backdate(&path);
         let modified = || {
             fs::metadata(&path)
                 .and_then(|m| m.modified())
