@@ -8,6 +8,7 @@
 
 use super::TheoryError;
 use super::critical::critical_gamma;
+use super::kirchhoff::sincos::sin_cos_4;
 use super::kirchhoff::{
     BucklingRun, RunOptions, RunStatus, StageMethod, anisotropic_buckling_run, buckling_run, lanes,
 };
@@ -229,15 +230,27 @@ impl ProfileLibrary {
 
 /// Contour points (in units of L) at the segment ends s = 0, h, …, 1, head at the origin:
 /// x_{k+1} = x_k + h (cos φ_k, sin φ_k) with φ_k the midpoint angle (second order).
+/// sin and cos four angles at a time (`kirchhoff::sincos`, libm's bits; a fifth of a profile
+/// fit's time went to them one by one).
 pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
     let h = 1.0 / phi.len().max(1) as f64;
     let mut pts = Vec::with_capacity(phi.len() + 1);
     let (mut x, mut y) = (0.0, 0.0);
     pts.push([x, y]);
-    for &p in phi {
-        x += h * p.cos();
-        y += h * p.sin();
+    let mut step = |(sin, cos): (f64, f64)| {
+        x += h * cos;
+        y += h * sin;
         pts.push([x, y]);
+    };
+    let mut chunks = phi.chunks_exact(4);
+    for chunk in &mut chunks {
+        let (s, c) = sin_cos_4([chunk[0], chunk[1], chunk[2], chunk[3]]);
+        for k in 0..4 {
+            step((s[k], c[k]));
+        }
+    }
+    for &p in chunks.remainder() {
+        step(p.sin_cos());
     }
     pts
 }

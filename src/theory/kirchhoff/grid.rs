@@ -25,6 +25,8 @@
 // Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
 #![allow(clippy::needless_range_loop)]
 
+use super::sincos::{sin_cos_4, sin_cos_all};
+
 /// The discretised problem for one activity coefficient.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Discretisation {
@@ -148,15 +150,23 @@ fn rhs_lanes_body<const L: usize>(
             ws.phi[i][l] = phi[l][i];
         }
     }
-    // sin/cos are scalar library calls, a third of the kernel: an inactive lane (an empty
-    // lane of the library driver, whose result is discarded) skips them and computes on
-    // whatever its last ones were.
-    for (l, p) in phi.iter().enumerate() {
-        if active[l] {
-            for i in 0..n {
-                let (s, c) = p[i].sin_cos();
-                ws.s[i][l] = s;
-                ws.c[i][l] = c;
+    // sin/cos four lanes at a time, bit for bit libm's (`sincos`); other lane counts lane by
+    // lane, where an inactive lane (an empty lane of the library driver, whose result is
+    // discarded) skips them and computes on whatever its last ones were.
+    if L == 4 {
+        for i in 0..n {
+            let (s, c) = sin_cos_4(std::array::from_fn(|l| ws.phi[i][l]));
+            ws.s[i].copy_from_slice(&s[..L]);
+            ws.c[i].copy_from_slice(&c[..L]);
+        }
+    } else {
+        for (l, p) in phi.iter().enumerate() {
+            if active[l] {
+                for i in 0..n {
+                    let (s, c) = p[i].sin_cos();
+                    ws.s[i][l] = s;
+                    ws.c[i][l] = c;
+                }
             }
         }
     }
@@ -369,15 +379,10 @@ impl Discretisation {
         let inv_h2 = 1.0 / (h * h);
         // (1) ws.upper[i] = γ_{i,i+1} = cos(φ_i − φ_{i+1}); ws.s_diff (in phi_t) = σ_{i,i+1}.
         let (mut tail_s, mut tail_c) = (0.0, 0.0);
-        let (mut s_next, mut c_next) = phi[n - 1].sin_cos(); // ghost g_{n+1} = g_n
+        sin_cos_all(phi, &mut ws.s, &mut ws.c);
+        let (mut s_next, mut c_next) = (ws.s[n - 1], ws.c[n - 1]); // ghost g_{n+1} = g_n
         for i in (0..n).rev() {
-            let (s_i, c_i) = if i + 1 == n {
-                (s_next, c_next)
-            } else {
-                phi[i].sin_cos()
-            };
-            ws.s[i] = s_i;
-            ws.c[i] = c_i;
+            let (s_i, c_i) = (ws.s[i], ws.c[i]);
             let int_s = h * tail_s + 0.125 * h * (3.0 * s_i + s_next);
             let int_c = h * tail_c + 0.125 * h * (3.0 * c_i + c_next);
             let left = if i > 0 { phi[i - 1] } else { phi[0] };

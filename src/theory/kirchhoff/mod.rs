@@ -26,6 +26,7 @@ pub mod jacobian;
 pub mod lanes;
 pub mod ros2;
 pub mod run;
+pub mod sincos;
 pub mod stability;
 pub mod stage;
 pub use run::{
