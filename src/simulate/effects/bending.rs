@@ -8,6 +8,7 @@
 
 use super::Effect;
 use crate::simulate::Vec2;
+use crate::simulate::atan2::atan2_4;
 use crate::simulate::banded::{BlockBand, Mat2};
 
 #[derive(Debug, Clone)]
@@ -34,8 +35,14 @@ impl Bending {
 /// Signed turning angle between bonds `b1 = x_j − x_{j−1}` and `b2 = x_{j+1} − x_j`.
 #[inline]
 fn turning_angle(b1: Vec2, b2: Vec2) -> f64 {
-    let cross = b1.x * b2.y - b1.y * b2.x;
-    cross.atan2(b1.dot(&b2))
+    let (cross, dot) = cross_and_dot(b1, b2);
+    cross.atan2(dot)
+}
+
+/// `(b1 × b2, b1 · b2)`, whose `atan2` is the turning angle.
+#[inline]
+fn cross_and_dot(b1: Vec2, b2: Vec2) -> (f64, f64) {
+    (b1.x * b2.y - b1.y * b2.x, b1.dot(&b2))
 }
 
 /// `∂ angle(b)/∂b = (−b_y, b_x)/|b|²`.
@@ -69,11 +76,24 @@ impl Bending {
             .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
         self.psi.clear();
         self.psi.push(0.0);
-        self.psi.extend(
-            positions
-                .windows(3)
-                .map(|w| turning_angle(w[1] - w[0], w[2] - w[1])),
-        );
+        // Four joints at a time (`atan2_4`: libm's bits, at under half the time of four
+        // calls; libm's atan2 was 7 % of a cold workflow run, issue 16).
+        let mut joints = positions
+            .windows(3)
+            .map(|w| cross_and_dot(w[1] - w[0], w[2] - w[1]));
+        loop {
+            let mut four = [(0.0, 1.0); 4];
+            let mut filled = 0;
+            for (slot, joint) in four.iter_mut().zip(&mut joints) {
+                *slot = joint;
+                filled += 1;
+            }
+            if filled == 0 {
+                break;
+            }
+            let psi = atan2_4(four.map(|j| j.0), four.map(|j| j.1));
+            self.psi.extend_from_slice(&psi[..filled]);
+        }
         self.psi.push(0.0);
     }
 }
