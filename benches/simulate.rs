@@ -10,9 +10,12 @@
 //! - throughput (bead-steps per second) of the explicit step with the four effects of the
 //!   paper's runs, and with self-avoidance and thermal noise added, to show that effects left
 //!   out of a scene cost nothing; and of the implicit step.
+//! - the bending effect's turning angles: `atan2` of 1024 (cross, dot) pairs of a bent chain,
+//!   four lanes at a time (`simulate::atan2`, libm's bits) against libm one by one.
 //!
 //! Run: `cargo bench --bench simulate`
 
+use buckle::simulate::atan2::atan2_4;
 use buckle::simulate::runs::CollisionModel;
 use buckle::simulate::scene::{
     IntegratorKind, ObservableSpec, Scene, SelfAvoidanceSpec, ThermalNoiseSpec,
@@ -106,4 +109,43 @@ fn explicit_plus_self_avoidance_and_thermal_noise(bencher: divan::Bencher) {
 #[divan::bench]
 fn implicit_per_step(bencher: divan::Bencher) {
     steps(bencher, paper_scene(IntegratorKind::Implicit), 200);
+}
+
+/// (b₁ × b₂, b₁ · b₂) of consecutive bonds of a gently bent chain of bond length ½.
+fn joints_1024() -> Vec<(f64, f64)> {
+    (0..1024)
+        .map(|i| {
+            let turn = 0.05 * (0.21 * i as f64).sin();
+            (0.25 * turn.sin(), 0.25 * turn.cos())
+        })
+        .collect()
+}
+
+#[divan::bench]
+fn turning_angles_1024_libm(bencher: divan::Bencher) {
+    let j = joints_1024();
+    bencher.bench_local(|| {
+        divan::black_box(&j)
+            .iter()
+            .map(|&(y, x)| y.atan2(x))
+            .sum::<f64>()
+    });
+}
+
+#[divan::bench]
+fn turning_angles_1024_four_lanes(bencher: divan::Bencher) {
+    let j = joints_1024();
+    bencher.bench_local(|| {
+        divan::black_box(&j)
+            .chunks_exact(4)
+            .map(|q| {
+                atan2_4(
+                    [q[0].0, q[1].0, q[2].0, q[3].0],
+                    [q[0].1, q[1].1, q[2].1, q[3].1],
+                )
+                .iter()
+                .sum::<f64>()
+            })
+            .sum::<f64>()
+    });
 }

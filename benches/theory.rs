@@ -2,7 +2,8 @@
 //! geometric, as the `kirchhoff_sweep` step builds it), one right-hand side of the Kirchhoff
 //! method of lines, one ROS2 time step with the analytic Jacobian and the O(n) banded stage
 //! solve (fresh Jacobian and factorisation, and reusing them) for n = 64 … 1024, the dense
-//! finite-difference reference step for comparison, and the O(n) linear-mode search.
+//! finite-difference reference step for comparison, the O(n) linear-mode search, and sin/cos
+//! of 1024 angles four lanes at a time (`kirchhoff::sincos`, libm's bits) against libm one by one.
 //!
 //! Run: `cargo bench --bench theory`
 
@@ -10,6 +11,7 @@ use buckle::theory::critical_gamma;
 use buckle::theory::kirchhoff::RunOptions;
 use buckle::theory::kirchhoff::grid::{Discretisation, Workspace};
 use buckle::theory::kirchhoff::ros2::{BandedKirchhoff, OdeSystem, Ros2, StageSolver};
+use buckle::theory::kirchhoff::sincos::sin_cos_4;
 use buckle::theory::kirchhoff::stability::{linear_mode, linear_mode_dense};
 use buckle::theory::sweep::{library_gammas, profile_library};
 use divan::Bencher;
@@ -125,4 +127,37 @@ fn linear_mode_banded(bencher: Bencher, n: usize) {
 fn linear_mode_dense_schur(bencher: Bencher, n: usize) {
     let d = Discretisation::new(n, 1000.0);
     bencher.bench(|| linear_mode_dense(divan::black_box(&d)).expect("mode"));
+}
+
+/// Angles as a buckling run's right-hand side sees them: a bent filament's, within ±1.6 rad.
+fn angles_1024() -> Vec<f64> {
+    (0..1024)
+        .map(|i| 1.6 * (0.37 * i as f64).sin() * (1.0 - i as f64 / 1024.0))
+        .collect()
+}
+
+#[divan::bench]
+fn sin_cos_1024_libm(bencher: Bencher) {
+    let x = angles_1024();
+    bencher.bench_local(|| {
+        let mut acc = 0.0;
+        for &v in divan::black_box(&x) {
+            let (s, c) = v.sin_cos();
+            acc += s + c;
+        }
+        acc
+    });
+}
+
+#[divan::bench]
+fn sin_cos_1024_four_lanes(bencher: Bencher) {
+    let x = angles_1024();
+    bencher.bench_local(|| {
+        let mut acc = 0.0;
+        for q in divan::black_box(&x).chunks_exact(4) {
+            let (s, c) = sin_cos_4([q[0], q[1], q[2], q[3]]);
+            acc += s.iter().sum::<f64>() + c.iter().sum::<f64>();
+        }
+        acc
+    });
 }
