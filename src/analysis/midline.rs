@@ -85,7 +85,7 @@ impl Darkness {
     fn at(&self, x: f64, y: f64) -> f64 {
         // Bilinear between pixel centres (pixel i is centred at i + ½).
         let (fx, fy) = (x - 0.5, y - 0.5);
-        let (i0, j0) = (fx.floor(), fy.floor());
+        let (i0, j0) = (floor(fx), floor(fy));
         let (tx, ty) = (fx - i0, fy - j0);
         let get = |i: f64, j: f64| {
             let (i, j) = (
@@ -98,6 +98,22 @@ impl Darkness {
         let b = get(i0, j0 + 1.0) * (1.0 - tx) + get(i0 + 1.0, j0 + 1.0) * tx;
         a * (1.0 - ty) + b * ty
     }
+}
+
+/// `x.floor()` inline: baseline x86-64 has no rounding instruction, so `f64::floor` is a libm
+/// call, and the bilinear lookup above makes millions of them per species. Exact where x and
+/// its truncation are both doubles (|x| < 2⁵², zeros keeping their sign); libm elsewhere
+/// (beyond, and NaN).
+#[inline]
+fn floor(x: f64) -> f64 {
+    if x == 0.0 {
+        return x;
+    }
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x.floor();
+    }
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }
 
 /// Least-squares plane `a + b·i + c·j` through the pixels at or above the median grey level.
@@ -320,15 +336,27 @@ pub fn extract_midline(
         Luma([u8::from(dk.d[j as usize * w + i as usize] > thr)])
     });
     let labels = connected_components(&mask, Connectivity::Eight, Luma([0u8]));
-    let mut counts = std::collections::BTreeMap::<u32, usize>::new();
+    // Pixels per label, indexed by the label (dense from 1), where a map lookup per pixel was
+    // a tenth of the extraction; the largest component wins, the smallest label on a tie.
+    let mut counts = vec![0usize; 1];
     for l in labels.pixels() {
-        if l[0] > 0 {
-            *counts.entry(l[0]).or_default() += 1;
+        let l = l[0] as usize;
+        if l > 0 {
+            if l >= counts.len() {
+                counts.resize(l + 1, 0);
+            }
+            counts[l] += 1;
         }
     }
-    let Some((&label, _)) = counts.iter().max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0))) else {
+    let Some((label, _)) = counts
+        .iter()
+        .enumerate()
+        .filter(|&(_, &c)| c > 0)
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))
+    else {
         return Err(MidlineError::NoFilament);
     };
+    let label = label as u32;
     let inside: Vec<bool> = labels.pixels().map(|l| l[0] == label).collect();
     let any = inside
         .iter()
@@ -606,6 +634,43 @@ mod tests {
         assert!((near[0] - 10.0).abs() < 0.75, "{near:?}");
         assert!(far[0] > 88.0, "{far:?}");
         assert_eq!(m.at_border.iter().filter(|b| **b).count(), 1);
+    }
+
+    /// The inline floor is `f64::floor` bit for bit: zeros, halves, integers and their
+    /// neighbours, both sides of 2⁵², infinities, NaN, and a million values over many binades.
+    #[test]
+    fn inline_floor_is_libm_floor() {
+        use rand::RngExt;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for e in [0.0, 1.0, 10.0, 52.0, 53.0, 60.0] {
+            let p = 2f64.powf(e);
+            for x in [p, -p] {
+                xs.extend([
+                    x,
+                    f64::from_bits(x.to_bits() + 1),
+                    f64::from_bits(x.to_bits() - 1),
+                ]);
+            }
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..1_000_000 {
+            let m: f64 = rng.random_range(-1.0..1.0);
+            let e: i32 = rng.random_range(-20..60);
+            xs.push(m * 2f64.powi(e));
+        }
+        for x in xs {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor({x:e})");
+        }
+        assert!(floor(f64::NAN).is_nan());
     }
 
     #[test]
