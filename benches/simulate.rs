@@ -111,11 +111,12 @@ fn implicit_per_step(bencher: divan::Bencher) {
     steps(bencher, paper_scene(IntegratorKind::Implicit), 200);
 }
 
-/// (b₁ × b₂, b₁ · b₂) of consecutive bonds of a gently bent chain of bond length ½.
+/// (b₁ × b₂, b₁ · b₂) of consecutive bonds of a bent chain of bond length ½, turns up to
+/// ±0.3 rad: both of the vector code's paths (its polynomial below |ψ| ≈ 1/16, its table above).
 fn joints_1024() -> Vec<(f64, f64)> {
     (0..1024)
         .map(|i| {
-            let turn = 0.05 * (0.21 * i as f64).sin();
+            let turn = 0.3 * (0.21 * i as f64).sin();
             (0.25 * turn.sin(), 0.25 * turn.cos())
         })
         .collect()

@@ -132,10 +132,23 @@ fn special() -> Vec<f64> {
     v
 }
 
-/// A tenth of the sweep: under a second in a release build.
+/// A tenth of the sweep (release builds only: the vector code unoptimised is slow): under a second in a release build.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "run in release builds")]
 fn a_tenth_of_the_sweep() {
     sweep(1);
+}
+
+/// CI sets `BUCKLE_REQUIRE_AVX2_FMA`: there the sweeps must compare the vector code, not libm
+/// with itself (which they would, silently, on a CPU or libm where it is not used).
+#[test]
+fn the_vector_code_is_what_is_compared_where_ci_requires_it() {
+    if std::env::var_os("BUCKLE_REQUIRE_AVX2_FMA").is_some() {
+        assert!(
+            buckle::simulate::atan2::vectorised(),
+            "the vector code is not in use here"
+        );
+    }
 }
 
 #[test]

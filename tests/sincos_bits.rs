@@ -179,10 +179,23 @@ fn check_list(tally: &mut Tally, v: &[f64]) {
     }
 }
 
-/// A tenth of the sweep: a few tenths of a second in a release build.
+/// A tenth of the sweep (release builds only: the vector code unoptimised is slow): a few tenths of a second in a release build.
 #[test]
+#[cfg_attr(debug_assertions, ignore = "run in release builds")]
 fn a_tenth_of_the_sweep() {
     sweep(1);
+}
+
+/// CI sets `BUCKLE_REQUIRE_AVX2_FMA`: there the sweeps must compare the vector code, not libm
+/// with itself (which they would, silently, on a CPU or libm where it is not used).
+#[test]
+fn the_vector_code_is_what_is_compared_where_ci_requires_it() {
+    if std::env::var_os("BUCKLE_REQUIRE_AVX2_FMA").is_some() {
+        assert!(
+            buckle::theory::kirchhoff::sincos::vectorised(),
+            "the vector code is not in use here"
+        );
+    }
 }
 
 #[test]
@@ -272,6 +285,8 @@ fn sweep(tenths: u64) {
     assert_eq!(total.mismatches, 0);
 }
 
+// glibc's own entry points; elsewhere there is nothing to compare them with.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 unsafe extern "C" {
     fn sincos(x: f64, s: *mut f64, c: *mut f64);
     fn sin(x: f64) -> f64;
@@ -280,19 +295,23 @@ unsafe extern "C" {
 
 /// libm's `sin` and `cos` give `sincos`'s bits: `f64::sin_cos` is `(x.sin(), x.cos())`, which
 /// optimised builds fuse into one glibc `sincos` call and debug builds leave as two calls, and
-/// `sweep::contour_xy` took `sin` and `cos` apart before it took `sin_cos_4`; 2·10⁶ arguments
-/// in (−3, 3) (all 2·10⁷ with `--ignored`).
+/// `sweep::contour_xy` took `sin` and `cos` apart before it took `sin_cos_4`; 2·10⁶ arguments,
+/// three quarters in (−3, 3), the rest in (−10³, 10³) and within 10⁻⁶ of k·π/2, k < 700 (all
+/// 2·10⁷ with `--ignored`).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 #[test]
 fn sin_and_cos_agree_with_sincos() {
     agree(2_000_000);
 }
 
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 #[test]
 #[ignore = "20 million libm calls; run with --release --test sincos_bits -- --ignored"]
 fn sin_and_cos_agree_with_sincos_at_length() {
     agree(20_000_000);
 }
 
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn agree(n: usize) {
     let mut st = 0x1234_5678_9abc_def0_u64;
     let mut unit = || {
@@ -303,8 +322,12 @@ fn agree(n: usize) {
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     };
     let mut differ = 0;
-    for _ in 0..n {
-        let x = 6.0 * unit() - 3.0;
+    for k in 0..n {
+        let x = match k % 8 {
+            0 => 2e3 * unit() - 1e3,
+            1 => (700.0 * unit()).floor() * std::f64::consts::FRAC_PI_2 + 2e-6 * unit() - 1e-6,
+            _ => 6.0 * unit() - 3.0,
+        };
         let (mut s, mut c) = (0.0, 0.0);
         // SAFETY: plain libm calls; the out-pointers are to live locals.
         let (s1, c1) = unsafe {
@@ -320,6 +343,6 @@ fn agree(n: usize) {
             }
         }
     }
-    println!("{n} arguments in (-3, 3): sin, cos, f64::sin_cos vs sincos: {differ} differ");
+    println!("{n} arguments: sin, cos, f64::sin_cos vs sincos: {differ} differ");
     assert_eq!(differ, 0);
 }

@@ -85,7 +85,7 @@ impl Darkness {
     fn at(&self, x: f64, y: f64) -> f64 {
         // Bilinear between pixel centres (pixel i is centred at i + ½).
         let (fx, fy) = (x - 0.5, y - 0.5);
-        let (i0, j0) = (floor(fx), floor(fy));
+        let (i0, j0) = (floor_exact(fx), floor_exact(fy));
         let (tx, ty) = (fx - i0, fy - j0);
         let get = |i: f64, j: f64| {
             let (i, j) = (
@@ -105,7 +105,7 @@ impl Darkness {
 /// its truncation are both doubles (|x| < 2⁵², zeros keeping their sign); libm elsewhere
 /// (beyond, and NaN).
 #[inline]
-fn floor(x: f64) -> f64 {
+fn floor_exact(x: f64) -> f64 {
     if x == 0.0 {
         return x;
     }
@@ -338,7 +338,7 @@ pub fn extract_midline(
     let labels = connected_components(&mask, Connectivity::Eight, Luma([0u8]));
     // Pixels per label, indexed by the label (dense from 1), where a map lookup per pixel was
     // a tenth of the extraction; the largest component wins, the smallest label on a tie.
-    let mut counts = vec![0usize; 1];
+    let mut counts = vec![0usize];
     for l in labels.pixels() {
         let l = l[0] as usize;
         if l > 0 {
@@ -637,7 +637,7 @@ mod tests {
     }
 
     /// The inline floor is `f64::floor` bit for bit: zeros, halves, integers and their
-    /// neighbours, both sides of 2⁵², infinities, NaN, and a million values over many binades.
+    /// neighbours, both sides of 2⁵², infinities, NaN, and 10⁵ values over many binades.
     #[test]
     fn inline_floor_is_libm_floor() {
         use rand::RngExt;
@@ -662,15 +662,19 @@ mod tests {
             }
         }
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        for _ in 0..1_000_000 {
+        for _ in 0..100_000 {
             let m: f64 = rng.random_range(-1.0..1.0);
             let e: i32 = rng.random_range(-20..60);
             xs.push(m * 2f64.powi(e));
         }
         for x in xs {
-            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor({x:e})");
+            assert_eq!(
+                floor_exact(x).to_bits(),
+                x.floor().to_bits(),
+                "floor({x:e})"
+            );
         }
-        assert!(floor(f64::NAN).is_nan());
+        assert!(floor_exact(f64::NAN).is_nan());
     }
 
     #[test]

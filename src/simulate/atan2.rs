@@ -41,6 +41,8 @@
 //! subnormal, infinite or NaN, is computed by `f64::atan2`, the other lanes stay vector.
 //! Round-to-nearest is assumed: glibc switches to it for the computation (`SET_RESTORE_ROUND`),
 //! this code relies on it being in effect, as it always is in Rust.
+//! Where the vector code does not give the local libm's bits (another build of it), it is not
+//! used (`vector_agrees`).
 //!
 //! Independent check: `f64::atan2` itself. The tests below (fast in debug builds) and the
 //! sweep in `tests/atan2_bits.rs` (a tenth of it in every test run; all of it with
@@ -60,18 +62,149 @@
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
-/// atan2(y, x) of four pairs, each lane bit-identical to libm's `f64::atan2` (glibc ≥ 2.34,
-/// FMA build, as on this machine).
+/// atan2(y, x) of four pairs, each lane bit-identical to libm's `f64::atan2`: the vector code
+/// where it gives this libm's bits ([`vector_agrees`]), libm itself elsewhere.
 #[inline]
 pub fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
     #[cfg(target_arch = "x86_64")]
     {
-        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+        if vector_agrees() {
+            // SAFETY: `vector_agrees` is true only where the CPU has AVX2 and FMA.
             return unsafe { atan2_lanes(y[0], y[1], y[2], y[3], x[0], x[1], x[2], x[3]) };
         }
     }
     libm_4(y, x)
+}
+
+/// Whether [`atan2_4`] runs the vector code in this process (else every lane is libm's).
+pub fn vectorised() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        vector_agrees()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the vector code runs here: the CPU has AVX2 and FMA, and the code gives the bits
+/// of the libm this process uses on every one of [`probe_pairs`] (≈ 50 µs once per process).
+/// A libm that contracts other multiply-adds (another glibc build, musl, another system)
+/// fails it, and then every lane is that libm's: results stay bit for bit the local
+/// `f64::atan2`, only slower.
+#[cfg(target_arch = "x86_64")]
+fn vector_agrees() -> bool {
+    static AGREES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AGREES.get_or_init(|| {
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            return false;
+        }
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        probe_pairs(false).chunks(4).all(|q| {
+            let p: [(f64, f64); 4] =
+                std::array::from_fn(|i| q.get(i).copied().unwrap_or((0.0, 1.0)));
+            let (y, x) = (p.map(|p| p.0), p.map(|p| p.1));
+            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+            let z = unsafe { atan2_lanes(y[0], y[1], y[2], y[3], x[0], x[1], x[2], x[3]) };
+            (0..4).all(|i| same(z[i], y[i].atan2(x[i])))
+        })
+    })
+}
+
+/// (y, x) pairs at and next to every branch threshold and table-row boundary, in all four
+/// quadrants and both orders, specials, the witnesses of the FMA build's contractions, and
+/// some from the simulation's range: every table row and 300 random for the tests (`dense`),
+/// every eighth row and 40 random for the check [`vector_agrees`] makes once per process.
+fn probe_pairs(dense: bool) -> Vec<(f64, f64)> {
+    // d ulps from v (same sign)
+    let step = |v: f64, d: i64| f64::from_bits((v.to_bits() as i64 + d) as u64);
+    let (row_step, random) = if dense { (1, 300) } else { (8, 40) };
+    // Ratios |y/x| where the branch or the table row changes.
+    let mut ratios = vec![INV16, 1.0, 0.3, 0.99];
+    for k in (16..256).step_by(row_step) {
+        ratios.push((k as f64 + 0.5) / 256.0);
+    }
+    let mut base = vec![];
+    for (j, &t) in ratios.iter().enumerate() {
+        let x = [1.0, 0.37, 6.1, 3.0e-3][j % 4];
+        for d in [-2, 0, 2] {
+            base.push((step(t * x, d), x));
+        }
+    }
+    // Exponent differences around ±57, and the 2^±500 scaling.
+    for de in [-58, -57, -56, -55, 55, 56, 57, 58] {
+        let y = 1.3 * 2f64.powi(de);
+        base.extend([(y, 1.0), (step(y, -1), 1.999_999_999), (1.9 * y, 1.0)]);
+    }
+    for e in [-501, -500, -499, 499, 500, 501] {
+        let a = 2f64.powi(e);
+        base.extend([(step(a, -1), 3.0 * a), (a, 0.7 * a), (5.0 * a, step(a, 1))]);
+        base.extend([(a * 1.5, 2f64.powi(e + 40)), (2f64.powi(e - 40), a)]);
+    }
+    // Witnesses, found by the sweep: pairs where libm's result depends on one
+    // operation of the FMA build (changing it to the other choice changes their result).
+    let witnesses: [(u64, u64); 14] = [
+        // (i), u < 1/16: du + u·v·p fused.
+        (0xbf43_125c_cce7_a43b, 0x3fbe_6a99_05c3_05e1),
+        (0xbf90_f71c_0a9f_d874, 0x3fd1_77a3_f245_23fa),
+        // (i), table: v·t2 + (…) fused.
+        (0x3f9e_a459_bcce_95df, 0x3fc2_55a9_54a9_820c),
+        (0xbfcc_d3d8_0d15_c7bd, 0x4002_2d62_bad2_7f79),
+        // (ii)–(iv), table: c1 ∓ v·p fused; its Horner step for c2 fused.
+        (0xbff9_a4bf_e500_9bb6, 0xbfce_34a3_8bfd_0270),
+        (0x3feb_46cd_bb91_4d70, 0xbfe7_2e2d_31c7_09b0),
+        (0x3fcc_844a_9dd0_891c, 0x3fc8_736d_fa50_4721),
+        // (ii)–(iv), u < 1/16: (u·v)·p, not u·(v·p); t3 summed left to right.
+        (0x3f74_6469_55d9_9a00, 0xbfb6_e5af_0f96_c540),
+        (0xbffc_cd0b_c0ad_22e4, 0xbfb2_db1f_fbbd_e800),
+        (0xbff5_1cea_fe3a_58d4, 0x3fad_cc56_1952_2380),
+        // Polynomial I: its last Horner step fused.
+        (0xbf43_2f72_649c_354a, 0x3f86_609e_e8cf_8913),
+        (0x3fde_60a7_f14f_efc7, 0x4021_b78f_690e_104e),
+        // Scaling by 2^500 below 2^-500; EMULV's exact low part.
+        (0x8035_1f8f_40d3_cbbe, 0x0144_edd6_925e_f1ec),
+        (0x3f6f_9abc_a7ed_79aa, 0x3fa1_5296_70a8_3cc9),
+    ];
+    base.extend(witnesses.map(|(y, x)| (f64::from_bits(y), f64::from_bits(x))));
+    let specials = [
+        0.0,
+        f64::from_bits(1),
+        f64::from_bits(0x000f_ffff_ffff_ffff),
+        f64::MIN_POSITIVE,
+        1e-300,
+        1.0,
+        1e300,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    for &a in &specials {
+        for &b in &specials {
+            base.push((a, b));
+        }
+        base.push((a, 0.8));
+        base.push((0.8, a));
+    }
+    let mut r = 0x2545_f491_4f6c_dd1d_u64;
+    let mut unit = || {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        (r >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..random {
+        let x = 0.01 + 10.0 * unit();
+        base.push((x * (unit() - 0.5), x));
+    }
+    // All four sign combinations, and y, x swapped (ratios above 1).
+    let mut v = vec![];
+    for (y, x) in base {
+        for (a, b) in [(y, x), (x, y)] {
+            v.extend([(a, b), (-a, b), (a, -b), (-a, -b)]);
+        }
+    }
+    v
 }
 
 /// Per lane `f64::atan2`: where the vector code cannot be libm.
@@ -586,103 +719,9 @@ mod tests {
         }
     }
 
-    fn step(v: f64, d: i64) -> f64 {
-        f64::from_bits((v.to_bits() as i64 + d) as u64)
-    }
-
-    /// (y, x) pairs at and next to every branch threshold and table-row boundary, in all four
-    /// quadrants and both orders, specials, and a few hundred from the simulation's range.
-    fn pairs() -> Vec<(f64, f64)> {
-        // Ratios |y/x| where the branch or the table row changes.
-        let mut ratios = vec![INV16, 1.0, 0.3, 0.99];
-        for k in 16..256 {
-            ratios.push((k as f64 + 0.5) / 256.0);
-        }
-        let mut base = vec![];
-        for (j, &t) in ratios.iter().enumerate() {
-            let x = [1.0, 0.37, 6.1, 3.0e-3][j % 4];
-            for d in [-2, 0, 2] {
-                base.push((step(t * x, d), x));
-            }
-        }
-        // Exponent differences around ±57, and the 2^±500 scaling.
-        for de in [-58, -57, -56, -55, 55, 56, 57, 58] {
-            let y = 1.3 * 2f64.powi(de);
-            base.extend([(y, 1.0), (step(y, -1), 1.999_999_999), (1.9 * y, 1.0)]);
-        }
-        for e in [-501, -500, -499, 499, 500, 501] {
-            let a = 2f64.powi(e);
-            base.extend([(step(a, -1), 3.0 * a), (a, 0.7 * a), (5.0 * a, step(a, 1))]);
-            base.extend([(a * 1.5, 2f64.powi(e + 40)), (2f64.powi(e - 40), a)]);
-        }
-        // Witnesses, found by the sweep: pairs where libm's result depends on one
-        // operation of the FMA build (changing it to the other choice changes their result).
-        let witnesses: [(u64, u64); 14] = [
-            // (i), u < 1/16: du + u·v·p fused.
-            (0xbf43_125c_cce7_a43b, 0x3fbe_6a99_05c3_05e1),
-            (0xbf90_f71c_0a9f_d874, 0x3fd1_77a3_f245_23fa),
-            // (i), table: v·t2 + (…) fused.
-            (0x3f9e_a459_bcce_95df, 0x3fc2_55a9_54a9_820c),
-            (0xbfcc_d3d8_0d15_c7bd, 0x4002_2d62_bad2_7f79),
-            // (ii)–(iv), table: c1 ∓ v·p fused; its Horner step for c2 fused.
-            (0xbff9_a4bf_e500_9bb6, 0xbfce_34a3_8bfd_0270),
-            (0x3feb_46cd_bb91_4d70, 0xbfe7_2e2d_31c7_09b0),
-            (0x3fcc_844a_9dd0_891c, 0x3fc8_736d_fa50_4721),
-            // (ii)–(iv), u < 1/16: (u·v)·p, not u·(v·p); t3 summed left to right.
-            (0x3f74_6469_55d9_9a00, 0xbfb6_e5af_0f96_c540),
-            (0xbffc_cd0b_c0ad_22e4, 0xbfb2_db1f_fbbd_e800),
-            (0xbff5_1cea_fe3a_58d4, 0x3fad_cc56_1952_2380),
-            // Polynomial I: its last Horner step fused.
-            (0xbf43_2f72_649c_354a, 0x3f86_609e_e8cf_8913),
-            (0x3fde_60a7_f14f_efc7, 0x4021_b78f_690e_104e),
-            // Scaling by 2^500 below 2^-500; EMULV's exact low part.
-            (0x8035_1f8f_40d3_cbbe, 0x0144_edd6_925e_f1ec),
-            (0x3f6f_9abc_a7ed_79aa, 0x3fa1_5296_70a8_3cc9),
-        ];
-        base.extend(witnesses.map(|(y, x)| (f64::from_bits(y), f64::from_bits(x))));
-        let specials = [
-            0.0,
-            f64::from_bits(1),
-            f64::from_bits(0x000f_ffff_ffff_ffff),
-            f64::MIN_POSITIVE,
-            1e-300,
-            1.0,
-            1e300,
-            f64::MAX,
-            f64::INFINITY,
-            f64::NAN,
-        ];
-        for &a in &specials {
-            for &b in &specials {
-                base.push((a, b));
-            }
-            base.push((a, 0.8));
-            base.push((0.8, a));
-        }
-        let mut r = 0x2545_f491_4f6c_dd1d_u64;
-        let mut unit = || {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            (r >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for _ in 0..300 {
-            let x = 0.01 + 10.0 * unit();
-            base.push((x * (unit() - 0.5), x));
-        }
-        // All four sign combinations, and y, x swapped (ratios above 1).
-        let mut v = vec![];
-        for (y, x) in base {
-            for (a, b) in [(y, x), (x, y)] {
-                v.extend([(a, b), (-a, b), (a, -b), (-a, -b)]);
-            }
-        }
-        v
-    }
-
     #[test]
     fn every_path_is_libm_bit_for_bit() {
-        let v = pairs();
+        let v = probe_pairs(true);
         for (name, f) in paths() {
             let mut mismatches = 0;
             for (i, &p) in v.iter().enumerate() {

@@ -76,8 +76,8 @@ impl Bending {
             .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
         self.psi.clear();
         self.psi.push(0.0);
-        // Four joints at a time (`atan2_4`: libm's bits, at under half the time of four
-        // calls; libm's atan2 was 7 % of a cold workflow run, issue 16).
+        // Four joints at a time (`atan2_4`: libm's bits in ≈ 60 % of the time of four calls,
+        // `cargo bench --bench simulate`; libm's atan2 was 7 % of a cold workflow run).
         let mut joints = positions
             .windows(3)
             .map(|w| cross_and_dot(w[1] - w[0], w[2] - w[1]));

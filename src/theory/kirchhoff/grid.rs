@@ -379,7 +379,7 @@ impl Discretisation {
         let inv_h2 = 1.0 / (h * h);
         // (1) ws.upper[i] = γ_{i,i+1} = cos(φ_i − φ_{i+1}); ws.s_diff (in phi_t) = σ_{i,i+1}.
         let (mut tail_s, mut tail_c) = (0.0, 0.0);
-        sin_cos_all(phi, &mut ws.s, &mut ws.c);
+        sin_cos_all(&phi[..n], &mut ws.s[..n], &mut ws.c[..n]);
         let (mut s_next, mut c_next) = (ws.s[n - 1], ws.c[n - 1]); // ghost g_{n+1} = g_n
         for i in (0..n).rev() {
             let (s_i, c_i) = (ws.s[i], ws.c[i]);
@@ -580,8 +580,9 @@ mod tests {
     /// interleaved runs rely on it), for n = 1 … 64 and different Γ per lane.
     #[test]
     fn lanes_equal_scalar_rhs() {
-        // the dispatched kernel (AVX2 where the CPU has it) and the portable body, so the path
-        // another CPU takes is checked on this one too
+        // the dispatched kernel (AVX2 where the CPU has it) and the portable body, so the
+        // arithmetic another CPU runs is checked on this one too; both take sin/cos from
+        // `sincos::sin_cos_4`, which is libm's own bits (its tests, `tests/sincos_bits.rs`)
         for (&n, portable) in [1usize, 2, 5, 64]
             .iter()
             .flat_map(|n| [(n, false), (n, true)])

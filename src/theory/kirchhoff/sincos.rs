@@ -2,8 +2,8 @@
 //! `f64::sin_cos`.
 //!
 //! Why: the Kirchhoff right-hand side needs sin φ and cos φ of four independent lanes at a
-//! time (`grid::rhs_lanes`), and a scalar libm call per element was ~24 % of that kernel; the
-//! profile fits' contours (`sweep::contour_xy`) spent a fifth of their time in the same calls. Its results must not
+//! time (`grid::rhs_lanes`), and a scalar libm call per element was ~24 % of that kernel;
+//! the same calls, for the contours (`sweep::contour_xy`), were a fifth of a profile fit. Its results must not
 //! change at all, so no approximation of our own will do, however accurate: this is a
 //! transcription, into four AVX2+FMA lanes, of the algorithm libm itself runs.
 //!
@@ -35,6 +35,9 @@
 //!
 //! The vector code covers |x| < 105414336, including ±0 and subnormals; a lane beyond that
 //! (`__branred`), ±inf or NaN is computed by `f64::sin_cos`, the other lanes stay vector.
+//! Round-to-nearest is assumed: glibc switches to it for the computation (`SET_RESTORE_ROUND`),
+//! this code relies on it being in effect, as it always is in Rust. Where the vector code does
+//! not give the local libm's bits (another build of it), it is not used (`vector_agrees`).
 //!
 //! Independent check: `f64::sin_cos` itself. The tests below (fast in debug builds) and the
 //! sweep in `tests/sincos_bits.rs` (a tenth of it in every test run; all of it with
@@ -48,18 +51,107 @@
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
-/// sin and cos of four values, each lane bit-identical to libm's `f64::sin_cos` (glibc ≥ 2.28,
-/// FMA build, as on this machine).
+/// sin and cos of four values, each lane bit-identical to libm's `f64::sin_cos`: the vector
+/// code where it gives this libm's bits ([`vector_agrees`]), libm itself elsewhere.
 #[inline]
 pub fn sin_cos_4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     #[cfg(target_arch = "x86_64")]
     {
-        if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+        if vector_agrees() {
+            // SAFETY: `vector_agrees` is true only where the CPU has AVX2 and FMA.
             return unsafe { sin_cos_lanes(x[0], x[1], x[2], x[3]) };
         }
     }
     libm_4(x)
+}
+
+/// Whether [`sin_cos_4`] runs the vector code in this process (else every lane is libm's).
+pub fn vectorised() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        vector_agrees()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the vector code runs here: the CPU has AVX2 and FMA, and the code gives the bits
+/// of the libm this process uses on every one of [`probe_arguments`] (each branch and table
+/// row ±1 ulp, ≈ 50 µs once per process). A libm that contracts other multiply-adds
+/// (another glibc build, musl, another system) fails it, and then every lane is that libm's:
+/// the results stay bit for bit the local `f64::sin_cos`, only slower.
+#[cfg(target_arch = "x86_64")]
+fn vector_agrees() -> bool {
+    static AGREES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AGREES.get_or_init(|| {
+        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            return false;
+        }
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        probe_arguments(false).chunks(4).all(|q| {
+            let x: [f64; 4] = std::array::from_fn(|i| q.get(i).copied().unwrap_or(0.0));
+            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+            let (s, c) = unsafe { sin_cos_lanes(x[0], x[1], x[2], x[3]) };
+            (0..4).all(|i| {
+                let (ls, lc) = x[i].sin_cos();
+                same(s[i], ls) && same(c[i], lc)
+            })
+        })
+    })
+}
+
+/// Arguments at and next to every threshold and table-row boundary, specials and a few
+/// random ones: ±1 ulp and 256 random for the check [`vector_agrees`] makes once per process,
+/// ±2 ulps and 2,000 random (`dense`) for the tests, which put each in every lane.
+fn probe_arguments(dense: bool) -> Vec<f64> {
+    let (ulps, random) = if dense { (2i64, 2000) } else { (1, 256) };
+    let hi = |k: u64| f64::from_bits(k << 32);
+    let mut t = vec![
+        hi(0x3e40_0000),
+        0.126,
+        hi(0x3feb_6000),
+        HP0,
+        HP0 - 0.126,
+        HP0 + 0.126,
+        hi(0x4003_68fd),
+        hi(0x4199_21fb),
+        std::f64::consts::PI,
+        1.0,
+    ];
+    for j in 0..110 {
+        let m = (j as f64 + 0.5) / 128.0;
+        t.extend([m, HP0 - m, HP0 + m]);
+    }
+    for k in 1..40 {
+        t.extend([(k as f64 - 0.5) * HP0, k as f64 * HP0]);
+    }
+    let mut v = vec![
+        0.0,
+        f64::from_bits(1),
+        f64::MIN_POSITIVE,
+        1e-300,
+        1e300,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    for t in t {
+        for d in -ulps..=ulps {
+            v.push(f64::from_bits((t.to_bits() as i64 + d) as u64));
+        }
+    }
+    let mut r = 0x2545_f491_4f6c_dd1d_u64;
+    for _ in 0..random {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        v.push(5.0 * ((r >> 11) as f64 / (1u64 << 53) as f64));
+    }
+    let negated: Vec<f64> = v.iter().map(|x| -x).collect();
+    v.extend(negated);
+    v
 }
 
 /// sin and cos of every value of `x` into `sin` and `cos` (which must be as long), four at a
@@ -136,7 +228,7 @@ const MEDIUM_BELOW: f64 = f64::from_bits(0x4003_68fd << 32); // 2.42626380920410
 const REDUCE_BELOW: f64 = f64::from_bits(0x4199_21fb << 32); // 105414336 ("105414350")
 
 /// `__sincostab`: for x₀ = i/128, i = 0..=109, sin x₀ (high, low), cos x₀ (high, low); one
-/// row per 32-byte line.
+/// row per 32 bytes, aligned, so that no row straddles a cache line.
 #[repr(align(32))]
 struct Table([[f64; 4]; 110]);
 
@@ -455,59 +547,9 @@ mod tests {
         }
     }
 
-    /// Arguments at and next to every threshold and table-row boundary, specials and a few
-    /// random ones.
-    fn arguments() -> Vec<f64> {
-        let hi = |k: u64| f64::from_bits(k << 32);
-        let mut t = vec![
-            hi(0x3e40_0000),
-            0.126,
-            hi(0x3feb_6000),
-            HP0,
-            HP0 - 0.126,
-            HP0 + 0.126,
-            hi(0x4003_68fd),
-            hi(0x4199_21fb),
-            std::f64::consts::PI,
-            1.0,
-        ];
-        for j in 0..110 {
-            let m = (j as f64 + 0.5) / 128.0;
-            t.extend([m, HP0 - m, HP0 + m]);
-        }
-        for k in 1..40 {
-            t.extend([(k as f64 - 0.5) * HP0, k as f64 * HP0]);
-        }
-        let mut v = vec![
-            0.0,
-            f64::from_bits(1),
-            f64::MIN_POSITIVE,
-            1e-300,
-            1e300,
-            f64::MAX,
-            f64::INFINITY,
-            f64::NAN,
-        ];
-        for t in t {
-            for d in -2i64..=2 {
-                v.push(f64::from_bits((t.to_bits() as i64 + d) as u64));
-            }
-        }
-        let mut r = 0x2545_f491_4f6c_dd1d_u64;
-        for _ in 0..2000 {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            v.push(5.0 * ((r >> 11) as f64 / (1u64 << 53) as f64));
-        }
-        let negated: Vec<f64> = v.iter().map(|x| -x).collect();
-        v.extend(negated);
-        v
-    }
-
     #[test]
     fn every_path_is_libm_bit_for_bit() {
-        let v = arguments();
+        let v = probe_arguments(true);
         for (name, f) in paths() {
             let mut mismatches = 0;
             for (i, &x) in v.iter().enumerate() {
