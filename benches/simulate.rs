@@ -11,11 +11,11 @@
 //!   paper's runs, and with self-avoidance and thermal noise added, to show that effects left
 //!   out of a scene cost nothing; and of the implicit step.
 //! - the bending effect's turning angles: `atan2` of 1024 (cross, dot) pairs of a bent chain,
-//!   four lanes at a time (`simulate::atan2`, libm's bits) against libm one by one.
+//!   four lanes at a time (`libm4::atan2`, libm's bits) against libm one by one.
 //!
 //! Run: `cargo bench --bench simulate`
 
-use buckle::simulate::atan2::atan2_4;
+use buckle::libm4::atan2::atan2_4;
 use buckle::simulate::runs::CollisionModel;
 use buckle::simulate::scene::{
     IntegratorKind, ObservableSpec, Scene, SelfAvoidanceSpec, ThermalNoiseSpec,

@@ -3,15 +3,15 @@
 //! method of lines, one ROS2 time step with the analytic Jacobian and the O(n) banded stage
 //! solve (fresh Jacobian and factorisation, and reusing them) for n = 64 … 1024, the dense
 //! finite-difference reference step for comparison, the O(n) linear-mode search, and sin/cos
-//! of 1024 angles four lanes at a time (`kirchhoff::sincos`, libm's bits) against libm one by one.
+//! of 1024 angles four lanes at a time (`libm4::sincos`, libm's bits) against libm one by one.
 //!
 //! Run: `cargo bench --bench theory`
 
+use buckle::libm4::sincos::sin_cos_4;
 use buckle::theory::critical_gamma;
 use buckle::theory::kirchhoff::RunOptions;
 use buckle::theory::kirchhoff::grid::{Discretisation, Workspace};
 use buckle::theory::kirchhoff::ros2::{BandedKirchhoff, OdeSystem, Ros2, StageSolver};
-use buckle::theory::kirchhoff::sincos::sin_cos_4;
 use buckle::theory::kirchhoff::stability::{linear_mode, linear_mode_dense};
 use buckle::theory::sweep::{library_gammas, profile_library};
 use divan::Bencher;

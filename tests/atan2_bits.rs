@@ -1,50 +1,13 @@
-//! `atan2_4` (`simulate::atan2`) against libm's `f64::atan2`, bit for bit, lane by lane: a
+//! `atan2_4` (`libm4::atan2`) against libm's `f64::atan2`, bit for bit, lane by lane: a
 //! tenth of the sweep in every test run, all of it (9.3·10⁷ pairs, seconds in a release build)
 //! with `cargo test --release --test atan2_bits -- --ignored --nocapture`. The quick test that
 //! runs in debug builds is in the module itself.
 
-use buckle::simulate::atan2::atan2_4;
+use buckle::libm4::atan2::atan2_4;
 
-/// splitmix64: reproducible and dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn sign(&mut self, x: f64) -> f64 {
-        if self.next() & 1 == 0 { x } else { -x }
-    }
-    /// 10^e, e uniform in [lo, hi).
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        10f64.powf(self.uniform(lo, hi))
-    }
-    /// Within `ulps` ulps of `t` (> 0).
-    fn near(&mut self, t: f64, ulps: u64) -> f64 {
-        let off = self.next() % (2 * ulps + 1);
-        f64::from_bits((t.to_bits() + off).saturating_sub(ulps))
-    }
-    /// m·2^e, m uniform in [1, 2).
-    fn scaled(&mut self, e: i32) -> f64 {
-        (1.0 + self.unit()) * 2f64.powi(e)
-    }
-    /// The same pair in one of the eight (sign, order) variants.
-    fn variant(&mut self, y: f64, x: f64) -> (f64, f64) {
-        let (y, x) = if self.next() & 1 == 0 { (y, x) } else { (x, y) };
-        (self.sign(y), self.sign(x))
-    }
-}
+#[path = "common/splitmix.rs"]
+mod splitmix;
+use splitmix::Rng;
 
 #[derive(Default)]
 struct Tally {
@@ -145,7 +108,7 @@ fn a_tenth_of_the_sweep() {
 fn the_vector_code_is_what_is_compared_where_ci_requires_it() {
     if std::env::var_os("BUCKLE_REQUIRE_AVX2_FMA").is_some() {
         assert!(
-            buckle::simulate::atan2::vectorised(),
+            buckle::libm4::atan2::vectorised(),
             "the vector code is not in use here"
         );
     }

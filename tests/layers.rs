@@ -21,7 +21,7 @@ fn top(module: &str) -> &str {
 /// module. The crate root (`lib.rs`) and `error` sit below everything.
 fn layer(top_level: &str) -> Option<u32> {
     Some(match top_level {
-        "" | "error" => 0,
+        "" | "error" | "libm4" => 0,
         "workflow" => 1,
         "dataset" => 2,
         "theory" | "stats" | "simulate" | "figures" => 3,

@@ -1,43 +1,13 @@
-//! `sin_cos_4` (`theory::kirchhoff::sincos`) against libm's `f64::sin_cos`, bit for bit, lane by
+//! `sin_cos_4` (`libm4::sincos`) against libm's `f64::sin_cos`, bit for bit, lane by
 //! lane: a tenth of the sweep in every test run, all of it (1.2·10⁸ arguments, a few seconds in
 //! a release build) with `cargo test --release --test sincos_bits -- --ignored --nocapture`.
 //! The quick test that runs in debug builds is in the module itself.
 
-use buckle::theory::kirchhoff::sincos::sin_cos_4;
+use buckle::libm4::sincos::{libm_sin_cos, sin_cos_4};
 
-/// splitmix64: reproducible and dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn sign(&mut self, x: f64) -> f64 {
-        if self.next() & 1 == 0 { x } else { -x }
-    }
-    /// Within `ulps` ulps of `t` (> 0, same binade steps), either sign of the argument.
-    fn near(&mut self, t: f64, ulps: u64) -> f64 {
-        let off = self.next() % (2 * ulps + 1);
-        let x = f64::from_bits((t.to_bits() + off).saturating_sub(ulps));
-        self.sign(x)
-    }
-    /// ±m·2^e, m uniform in [1, 2).
-    fn scaled(&mut self, e: i32) -> f64 {
-        let m = 1.0 + self.unit();
-        self.sign(m * 2f64.powi(e))
-    }
-}
+#[path = "common/splitmix.rs"]
+mod splitmix;
+use splitmix::Rng;
 
 #[derive(Default)]
 struct Tally {
@@ -56,7 +26,7 @@ impl Tally {
             }
         };
         for i in 0..4 {
-            let (rs, rc) = x[i].sin_cos();
+            let (rs, rc) = libm_sin_cos(x[i]);
             self.values += 1;
             for (name, (s, c)) in &outputs {
                 if !(same(s[i], rs) && same(c[i], rc)) {
@@ -192,7 +162,7 @@ fn a_tenth_of_the_sweep() {
 fn the_vector_code_is_what_is_compared_where_ci_requires_it() {
     if std::env::var_os("BUCKLE_REQUIRE_AVX2_FMA").is_some() {
         assert!(
-            buckle::theory::kirchhoff::sincos::vectorised(),
+            buckle::libm4::sincos::vectorised(),
             "the vector code is not in use here"
         );
     }
@@ -231,20 +201,20 @@ fn sweep(tenths: u64) {
         let mut t = Tally::default();
         t.run(n(1_000_000), || {
             let i = (r.next() % th.len() as u64) as usize;
-            r.near(th[i], ulps)
+            r.signed_near(th[i], ulps)
         });
         report(&format!("within {ulps} ulps of a threshold"), t);
     }
 
     let mut t = Tally::default();
     for e in -30..=1 {
-        t.run(n(100_000), || r.scaled(e));
+        t.run(n(100_000), || r.signed_scaled(e));
     }
     report("±m·2^e, e = -30..=1", t);
 
     let mut t = Tally::default();
     for e in -60..=30 {
-        t.run(n(20_000), || r.scaled(e));
+        t.run(n(20_000), || r.signed_scaled(e));
     }
     report("±m·2^e, e = -60..=30 (reduction and scalar)", t);
 
@@ -258,7 +228,7 @@ fn sweep(tenths: u64) {
     t.run(n(1_000_000), || {
         // Near k·π/2, where the reduced argument is smallest.
         let k = (r.next() % 67_000_000) as f64;
-        r.near(k * HP0, 1 << 20)
+        r.signed_near(k * HP0, 1 << 20)
     });
     report("near k·π/2, k < 6.7e7", t);
 
@@ -290,59 +260,43 @@ fn sweep(tenths: u64) {
 unsafe extern "C" {
     fn sincos(x: f64, s: *mut f64, c: *mut f64);
     fn sin(x: f64) -> f64;
-    fn cos(x: f64) -> f64;
 }
 
-/// libm's `sin` and `cos` give `sincos`'s bits: `f64::sin_cos` is `(x.sin(), x.cos())`, which
-/// optimised builds fuse into one glibc `sincos` call and debug builds leave as two calls, and
-/// `sweep::contour_xy` took `sin` and `cos` apart before it took `sin_cos_4`; 2·10⁶ arguments,
-/// three quarters in (−3, 3), the rest in (−10³, 10³) and within 10⁻⁶ of k·π/2, k < 700 (all
-/// 2·10⁷ with `--ignored`).
+/// glibc's `sin` and `sincos` are not the same function: at 1.6762650767948966 (π/2 + 27/256,
+/// a table boundary) their sines differ in the last bit on this machine. So nothing may rely on
+/// LLVM fusing `x.sin()` and `x.cos()` into one `sincos` (it does not always): the four-lane
+/// code reproduces `sincos`, and its fallbacks and checks call it by name (`libm_sin_cos`).
+/// Here: `libm_sin_cos` and `sin_cos_4` are `sincos` at that point and beside it, whether or
+/// not `sin` differs there (printed).
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 #[test]
-fn sin_and_cos_agree_with_sincos() {
-    agree(2_000_000);
-}
-
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-#[test]
-#[ignore = "20 million libm calls; run with --release --test sincos_bits -- --ignored"]
-fn sin_and_cos_agree_with_sincos_at_length() {
-    agree(20_000_000);
-}
-
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn agree(n: usize) {
-    let mut st = 0x1234_5678_9abc_def0_u64;
-    let mut unit = || {
-        st = st.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = st;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut differ = 0;
-    for k in 0..n {
-        let x = match k % 8 {
-            0 => 2e3 * unit() - 1e3,
-            1 => (700.0 * unit()).floor() * std::f64::consts::FRAC_PI_2 + 2e-6 * unit() - 1e-6,
-            _ => 6.0 * unit() - 3.0,
-        };
-        let (mut s, mut c) = (0.0, 0.0);
-        // SAFETY: plain libm calls; the out-pointers are to live locals.
-        let (s1, c1) = unsafe {
-            sincos(x, &mut s, &mut c);
-            (sin(x), cos(x))
-        };
-        let (s2, c2) = x.sin_cos();
-        let bits = [s, c, s1, c1, s2, c2].map(f64::to_bits);
-        if bits[2..].chunks(2).any(|p| p != &bits[..2]) {
-            differ += 1;
-            if differ <= 10 {
-                eprintln!("x = {x:e}: sincos ({s:e}, {c:e}), sin/cos ({s1:e}, {c1:e})");
-            }
+fn the_reference_is_sincos_by_name() {
+    let x0 = 1.676_265_076_794_896_6_f64;
+    let around: Vec<f64> = (-8i64..=8)
+        .map(|d| f64::from_bits((x0.to_bits() as i64 + d) as u64))
+        .collect();
+    let mut sin_differs = 0;
+    for q in around.chunks_exact(4) {
+        let (s4, c4) = sin_cos_4([q[0], q[1], q[2], q[3]]);
+        for (k, &x) in q.iter().enumerate() {
+            let (mut s, mut c) = (0.0, 0.0);
+            // SAFETY: plain libm calls; the out-pointers are to live locals.
+            let s1 = unsafe {
+                sincos(x, &mut s, &mut c);
+                sin(x)
+            };
+            let by_name = libm_sin_cos(x);
+            assert_eq!(
+                [by_name.0, by_name.1].map(f64::to_bits),
+                [s, c].map(f64::to_bits)
+            );
+            assert_eq!(
+                [s4[k], c4[k]].map(f64::to_bits),
+                [s, c].map(f64::to_bits),
+                "x = {x:e}"
+            );
+            sin_differs += usize::from(s1.to_bits() != s.to_bits());
         }
     }
-    println!("{n} arguments: sin, cos, f64::sin_cos vs sincos: {differ} differ");
-    assert_eq!(differ, 0);
+    println!("sin differs from sincos at {sin_differs} of 16 arguments around {x0}");
 }

@@ -15,7 +15,6 @@
 //! nothing, and [`observables`] computes only what is asked for.
 
 pub mod accuracy;
-pub mod atan2;
 pub mod banded;
 pub mod chain_forces;
 pub mod effects;

@@ -8,10 +8,10 @@
 
 use super::TheoryError;
 use super::critical::critical_gamma;
-use super::kirchhoff::sincos::sin_cos_4;
 use super::kirchhoff::{
     BucklingRun, RunOptions, RunStatus, StageMethod, anisotropic_buckling_run, buckling_run, lanes,
 };
+use crate::libm4::sincos::{libm_sin_cos, sin_cos_4};
 use rayon::prelude::*;
 use std::sync::atomic::AtomicUsize;
 
@@ -230,7 +230,7 @@ impl ProfileLibrary {
 
 /// Contour points (in units of L) at the segment ends s = 0, h, …, 1, head at the origin:
 /// x_{k+1} = x_k + h (cos φ_k, sin φ_k) with φ_k the midpoint angle (second order).
-/// sin and cos four angles at a time (`kirchhoff::sincos`, libm's bits; a fifth of a profile
+/// sin and cos four angles at a time (`libm4::sincos`, libm's bits; a fifth of a profile
 /// fit's time went to them one by one).
 pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
     let h = 1.0 / phi.len().max(1) as f64;
@@ -250,7 +250,7 @@ pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
         }
     }
     for &p in chunks.remainder() {
-        step(p.sin_cos());
+        step(libm_sin_cos(p));
     }
     pts
 }

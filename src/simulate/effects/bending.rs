@@ -7,8 +7,8 @@
 //! there and gives a zero force without a 0/0.
 
 use super::Effect;
+use crate::libm4::atan2::atan2_4;
 use crate::simulate::Vec2;
-use crate::simulate::atan2::atan2_4;
 use crate::simulate::banded::{BlockBand, Mat2};
 
 #[derive(Debug, Clone)]

@@ -25,7 +25,7 @@
 // Index loops are kept where neighbouring entries (stencils, matrix rows) are read together.
 #![allow(clippy::needless_range_loop)]
 
-use super::sincos::{sin_cos_4, sin_cos_all};
+use crate::libm4::sincos::{libm_sin_cos, sin_cos_4, sin_cos_all};
 
 /// The discretised problem for one activity coefficient.
 #[derive(Clone, Debug, PartialEq)]
@@ -163,7 +163,7 @@ fn rhs_lanes_body<const L: usize>(
         for (l, p) in phi.iter().enumerate() {
             if active[l] {
                 for i in 0..n {
-                    let (s, c) = p[i].sin_cos();
+                    let (s, c) = libm_sin_cos(p[i]);
                     ws.s[i][l] = s;
                     ws.c[i][l] = c;
                 }
@@ -582,7 +582,7 @@ mod tests {
     fn lanes_equal_scalar_rhs() {
         // the dispatched kernel (AVX2 where the CPU has it) and the portable body, so the
         // arithmetic another CPU runs is checked on this one too; both take sin/cos from
-        // `sincos::sin_cos_4`, which is libm's own bits (its tests, `tests/sincos_bits.rs`)
+        // `libm4::sincos::sin_cos_4`, which is libm's own bits (its tests, `tests/sincos_bits.rs`)
         for (&n, portable) in [1usize, 2, 5, 64]
             .iter()
             .flat_map(|n| [(n, false), (n, true)])

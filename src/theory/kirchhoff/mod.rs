@@ -26,7 +26,6 @@ pub mod jacobian;
 pub mod lanes;
 pub mod ros2;
 pub mod run;
-pub mod sincos;
 pub mod stability;
 pub mod stage;
 pub use run::{

@@ -2,10 +2,11 @@
 //! `f64::sin_cos`.
 //!
 //! Why: the Kirchhoff right-hand side needs sin φ and cos φ of four independent lanes at a
-//! time (`grid::rhs_lanes`), and a scalar libm call per element was ~24 % of that kernel;
-//! the same calls, for the contours (`sweep::contour_xy`), were a fifth of a profile fit. Its results must not
-//! change at all, so no approximation of our own will do, however accurate: this is a
-//! transcription, into four AVX2+FMA lanes, of the algorithm libm itself runs.
+//! time (`theory::kirchhoff::grid::rhs_lanes`), and a scalar libm call per element was ~24 %
+//! of that kernel; the same calls, for the contours (`theory::sweep::contour_xy`), were a
+//! fifth of a profile fit. Its results must not change at all, so no approximation of our own
+//! will do, however accurate: this is a transcription, into four AVX2+FMA lanes, of the
+//! algorithm libm itself runs.
 //!
 //! Source: glibc `sysdeps/ieee754/dbl-64/s_sin.c`, `s_sincos.c`, `usncs.h`, `sincostab.c`
 //! (IBM Accurate Mathematical Library, the "ultimate" sin/cos built on Ziv's method — A. Ziv,
@@ -45,9 +46,9 @@
 //! uniform, at every branch and table-row boundary ± up to 2^36 ulps, all binades, near k π/2,
 //! random bit patterns, subnormals, specials) compare both outputs bit for bit.
 
-// Off x86_64 only the libm fallback is used.
-#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-
+use super::same_bits;
+#[cfg(target_arch = "x86_64")]
+use super::splat;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
@@ -89,14 +90,13 @@ fn vector_agrees() -> bool {
         if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
             return false;
         }
-        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         probe_arguments(false).chunks(4).all(|q| {
             let x: [f64; 4] = std::array::from_fn(|i| q.get(i).copied().unwrap_or(0.0));
             // SAFETY: the CPU has just been checked to support AVX2 and FMA.
             let (s, c) = unsafe { sin_cos_lanes(x[0], x[1], x[2], x[3]) };
             (0..4).all(|i| {
-                let (ls, lc) = x[i].sin_cos();
-                same(s[i], ls) && same(c[i], lc)
+                let (ls, lc) = libm_sin_cos(x[i]);
+                same_bits(s[i], ls) && same_bits(c[i], lc)
             })
         })
     })
@@ -173,14 +173,37 @@ pub fn sin_cos_all(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
         at += 4;
     }
     for &v in chunks.remainder() {
-        (sin[at], cos[at]) = v.sin_cos();
+        (sin[at], cos[at]) = libm_sin_cos(v);
         at += 1;
     }
 }
 
-/// Per lane `f64::sin_cos`: where the vector code cannot be libm.
+/// libm's `sincos` itself, what the vector code reproduces. `f64::sin_cos` is
+/// `(x.sin(), x.cos())`, which LLVM fuses into one `sincos` call where it sees both, but not
+/// always (it depends on the code around it: it did not in an earlier form of
+/// [`vector_agrees`]), and glibc's `sin` and `sincos` differ in the last bit for a few
+/// arguments (x = 1.6762650767948966, a table boundary π/2 + 27/256, is one): so the fallbacks
+/// and the checks here call `sincos` by name.
+pub fn libm_sin_cos(x: f64) -> (f64, f64) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        unsafe extern "C" {
+            fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
+        }
+        let (mut sin, mut cos) = (0.0, 0.0);
+        // SAFETY: glibc's sincos writes the two doubles it gets pointers to and nothing else.
+        unsafe { sincos(x, &mut sin, &mut cos) };
+        (sin, cos)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        x.sin_cos()
+    }
+}
+
+/// Per lane libm (`sincos`): where the vector code cannot be libm.
 fn libm_4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    let r = x.map(f64::sin_cos);
+    let r = x.map(libm_sin_cos);
     (r.map(|v| v.0), r.map(|v| v.1))
 }
 
@@ -191,7 +214,7 @@ fn libm_4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
 fn libm_lanes(x: [f64; 4], which: i32, s: &mut [f64; 4], c: &mut [f64; 4]) {
     for i in 0..4 {
         if which & (1 << i) != 0 {
-            (s[i], c[i]) = x[i].sin_cos();
+            (s[i], c[i]) = libm_sin_cos(x[i]);
         }
     }
 }
@@ -361,13 +384,6 @@ const SINCOSTAB_BITS: [[u64; 4]; 110] = [
     [0x3fe7_e893_f503_7959, 0x3c80_eefb_aa65_0c4c, 0x3fe5_44f1_0f59_2ca5, 0xbc8e_7ae8_e6c7_a62f],
     [0x3fe8_12ed_e9ae_4ba4, 0xbc87_830a_df40_2dda, 0x3fe5_14f5_7d7b_f3da, 0x3c74_7a10_8073_c259],
 ];
-
-#[cfg(target_arch = "x86_64")]
-#[inline]
-#[target_feature(enable = "avx2,fma")]
-fn splat(v: f64) -> __m256d {
-    _mm256_set1_pd(v)
-}
 
 /// The four `__sincostab` rows of the lanes' x₀ = (low word of `u`)/128, as columns sn, ssn,
 /// cs, ccs.
@@ -539,42 +555,24 @@ mod tests {
         p
     }
 
-    fn same(a: f64, b: f64) -> bool {
-        if b.is_nan() {
-            a.is_nan()
-        } else {
-            a.to_bits() == b.to_bits()
-        }
-    }
-
     #[test]
     fn every_path_is_libm_bit_for_bit() {
         let v = probe_arguments(true);
         for (name, f) in paths() {
             let mut mismatches = 0;
-            for (i, &x) in v.iter().enumerate() {
-                // Each argument once in each lane, beside others from elsewhere in the list.
-                let others = [
-                    v[(i + 11) % v.len()],
-                    v[(i + 101) % v.len()],
-                    v[(i + 997) % v.len()],
-                ];
-                for lane in 0..4 {
-                    let mut q = [others[0], others[1], others[2], others[lane % 3]];
-                    q[lane] = x;
-                    let (s, c) = f(q);
-                    for k in 0..4 {
-                        let (ls, lc) = q[k].sin_cos();
-                        if !(same(s[k], ls) && same(c[k], lc)) {
-                            mismatches += 1;
-                            eprintln!(
-                                "{name}: x = {:e}: ({:e}, {:e}) vs libm ({ls:e}, {lc:e})",
-                                q[k], s[k], c[k]
-                            );
-                        }
+            crate::libm4::each_in_every_lane(&v, |q| {
+                let (s, c) = f(q);
+                for k in 0..4 {
+                    let (ls, lc) = libm_sin_cos(q[k]);
+                    if !(same_bits(s[k], ls) && same_bits(c[k], lc)) {
+                        mismatches += 1;
+                        eprintln!(
+                            "{name}: x = {:e}: ({:e}, {:e}) vs libm ({ls:e}, {lc:e})",
+                            q[k], s[k], c[k]
+                        );
                     }
                 }
-            }
+            });
             println!(
                 "{name}: {} arguments × 4 lanes, {mismatches} mismatches",
                 v.len()

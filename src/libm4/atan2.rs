@@ -56,9 +56,9 @@
 //! terms far below the last bit: no test input tells them apart, and they follow the
 //! disassembly alone.
 
-// Off x86_64 only the libm fallback is used.
-#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-
+use super::same_bits;
+#[cfg(target_arch = "x86_64")]
+use super::splat;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
@@ -100,14 +100,13 @@ fn vector_agrees() -> bool {
         if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
             return false;
         }
-        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         probe_pairs(false).chunks(4).all(|q| {
             let p: [(f64, f64); 4] =
                 std::array::from_fn(|i| q.get(i).copied().unwrap_or((0.0, 1.0)));
             let (y, x) = (p.map(|p| p.0), p.map(|p| p.1));
             // SAFETY: the CPU has just been checked to support AVX2 and FMA.
             let z = unsafe { atan2_lanes(y[0], y[1], y[2], y[3], x[0], x[1], x[2], x[3]) };
-            (0..4).all(|i| same(z[i], y[i].atan2(x[i])))
+            (0..4).all(|i| same_bits(z[i], y[i].atan2(x[i])))
         })
     })
 }
@@ -510,13 +509,6 @@ const CIJ_BITS: [[u64; 7]; 241] = [
     [0x3fef_f801_8e92_d1b0, 0x3fe9_1dfb_9bb4_bf00, 0x3fe0_03ff_b884_c5a9, 0xbfd0_03ff_3876_a954, 0x3fb5_5551_5539_ddfb, 0x3f20_07e7_7b95_e6c2, 0xbf99_b9a7_18a3_ba58],
 ];
 
-#[cfg(target_arch = "x86_64")]
-#[inline]
-#[target_feature(enable = "avx2,fma")]
-fn splat(v: f64) -> __m256d {
-    _mm256_set1_pd(v)
-}
-
 /// The four lanes' `cij` rows as the seven columns x₀, atan x₀, c₂ … c₆; the row of a lane
 /// is (low word of `k`) − 16, k = 2^52 + round(256 u).
 #[cfg(target_arch = "x86_64")]
@@ -711,40 +703,22 @@ mod tests {
         p
     }
 
-    fn same(a: f64, b: f64) -> bool {
-        if b.is_nan() {
-            a.is_nan()
-        } else {
-            a.to_bits() == b.to_bits()
-        }
-    }
-
     #[test]
     fn every_path_is_libm_bit_for_bit() {
         let v = probe_pairs(true);
         for (name, f) in paths() {
             let mut mismatches = 0;
-            for (i, &p) in v.iter().enumerate() {
-                // Each pair once in each lane, beside others from elsewhere in the list.
-                let others = [
-                    v[(i + 11) % v.len()],
-                    v[(i + 101) % v.len()],
-                    v[(i + 997) % v.len()],
-                ];
-                for lane in 0..4 {
-                    let mut q = [others[0], others[1], others[2], others[lane % 3]];
-                    q[lane] = p;
-                    let z = f(q.map(|p| p.0), q.map(|p| p.1));
-                    for k in 0..4 {
-                        let (y, x) = q[k];
-                        let want = y.atan2(x);
-                        if !same(z[k], want) {
-                            mismatches += 1;
-                            eprintln!("{name}: atan2({y:e}, {x:e}) = {:e} vs libm {want:e}", z[k]);
-                        }
+            crate::libm4::each_in_every_lane(&v, |q| {
+                let z = f(q.map(|p| p.0), q.map(|p| p.1));
+                for k in 0..4 {
+                    let (y, x) = q[k];
+                    let want = y.atan2(x);
+                    if !same_bits(z[k], want) {
+                        mismatches += 1;
+                        eprintln!("{name}: atan2({y:e}, {x:e}) = {:e} vs libm {want:e}", z[k]);
                     }
                 }
-            }
+            });
             println!(
                 "{name}: {} pairs × 4 lanes, {mismatches} mismatches",
                 v.len()

@@ -1,0 +1,46 @@
+//! libm's functions four lanes at a time, bit for bit: `sin_cos` for the Kirchhoff right-hand
+//! side and the profile fits' contours ([`sincos`]), `atan2` for the bead chain's turning angles
+//! ([`atan2`]). Each is a transcription of glibc 2.36's FMA build into AVX2+FMA lanes, used
+//! only where it gives the local libm's bits (each checks itself once per process), so results
+//! do not change; what they buy is time (`cargo bench --bench theory`, `--bench simulate`).
+//! Below every other module: theory and simulate both use it.
+
+// Off x86_64 only the libm fallbacks are used.
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+
+pub mod atan2;
+pub mod sincos;
+
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::{__m256d, _mm256_set1_pd};
+
+/// `v` in all four lanes.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn splat(v: f64) -> __m256d {
+    _mm256_set1_pd(v)
+}
+
+/// Equal bits, or both NaN (libm's NaN payloads are not part of what is matched).
+fn same_bits(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// Every item of `v` in every lane of a four-lane call, beside items from elsewhere in `v`:
+/// `check` gets each such quadruple (the tests of both functions).
+#[cfg(test)]
+fn each_in_every_lane<T: Copy>(v: &[T], mut check: impl FnMut([T; 4])) {
+    for (i, &x) in v.iter().enumerate() {
+        let others = [
+            v[(i + 11) % v.len()],
+            v[(i + 101) % v.len()],
+            v[(i + 997) % v.len()],
+        ];
+        for lane in 0..4 {
+            let mut q = [others[0], others[1], others[2], others[lane % 3]];
+            q[lane] = x;
+            check(q);
+        }
+    }
+}
