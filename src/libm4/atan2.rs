@@ -78,14 +78,7 @@ pub fn atan2_4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
 
 /// Whether [`atan2_4`] runs the vector code in this process (else every lane is libm's).
 pub fn vectorised() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        vector_agrees()
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    vector_agrees()
 }
 
 /// Whether the vector code runs here: the CPU has AVX2 and FMA, and the code gives the bits
@@ -96,19 +89,21 @@ pub fn vectorised() -> bool {
 #[cfg(target_arch = "x86_64")]
 fn vector_agrees() -> bool {
     static AGREES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *AGREES.get_or_init(|| {
-        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
-            return false;
-        }
+    super::vector_allowed(&AGREES, || {
         probe_pairs(false).chunks(4).all(|q| {
             let p: [(f64, f64); 4] =
                 std::array::from_fn(|i| q.get(i).copied().unwrap_or((0.0, 1.0)));
             let (y, x) = (p.map(|p| p.0), p.map(|p| p.1));
-            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+            // SAFETY: `vector_allowed` runs this only where the CPU has AVX2 and FMA.
             let z = unsafe { atan2_lanes(y[0], y[1], y[2], y[3], x[0], x[1], x[2], x[3]) };
             (0..4).all(|i| same_bits(z[i], y[i].atan2(x[i])))
         })
     })
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn vector_agrees() -> bool {
+    false
 }
 
 /// (y, x) pairs at and next to every branch threshold and table-row boundary, in all four
@@ -247,21 +242,7 @@ const EP: i64 = 57;
 #[repr(align(64))]
 struct Table([[f64; 8]; 241]);
 
-static CIJ: Table = Table(table_from_bits(&CIJ_BITS));
-
-const fn table_from_bits(bits: &[[u64; 7]; 241]) -> [[f64; 8]; 241] {
-    let mut t = [[0.0; 8]; 241];
-    let mut i = 0;
-    while i < 241 {
-        let mut j = 0;
-        while j < 7 {
-            t[i][j] = f64::from_bits(bits[i][j]);
-            j += 1;
-        }
-        i += 1;
-    }
-    t
-}
+static CIJ: Table = Table(super::table_from_bits(&CIJ_BITS));
 
 /// libm.so.6 offset 0xb5dc0, 241 × 7 doubles (identical to glibc's `uatan.tbl`).
 #[rustfmt::skip]

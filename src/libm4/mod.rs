@@ -22,6 +22,37 @@ fn splat(v: f64) -> __m256d {
     _mm256_set1_pd(v)
 }
 
+/// Once per process (`verdict` keeps it): whether a four-lane function may run its vector
+/// code. The CPU must have AVX2 and FMA, and `matches_libm`, run only then, must have found the
+/// vector code equal to the local libm on its probe set.
+#[cfg(target_arch = "x86_64")]
+fn vector_allowed(
+    verdict: &std::sync::OnceLock<bool>,
+    matches_libm: impl FnOnce() -> bool,
+) -> bool {
+    *verdict.get_or_init(|| {
+        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") && matches_libm()
+    })
+}
+
+/// A table of doubles from their bits (as read from libm), each row padded with zeros to `P`
+/// columns; `const`, so both tables are built at compile time.
+const fn table_from_bits<const R: usize, const C: usize, const P: usize>(
+    bits: &[[u64; C]; R],
+) -> [[f64; P]; R] {
+    let mut t = [[0.0; P]; R];
+    let mut i = 0;
+    while i < R {
+        let mut j = 0;
+        while j < C {
+            t[i][j] = f64::from_bits(bits[i][j]);
+            j += 1;
+        }
+        i += 1;
+    }
+    t
+}
+
 /// Equal bits, or both NaN (libm's NaN payloads are not part of what is matched).
 fn same_bits(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())

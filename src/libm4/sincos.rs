@@ -68,31 +68,21 @@ pub fn sin_cos_4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
 
 /// Whether [`sin_cos_4`] runs the vector code in this process (else every lane is libm's).
 pub fn vectorised() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        vector_agrees()
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    vector_agrees()
 }
 
 /// Whether the vector code runs here: the CPU has AVX2 and FMA, and the code gives the bits
 /// of the libm this process uses on every one of [`probe_arguments`] (each branch and table
 /// row ±1 ulp, ≈ 50 µs once per process). A libm that contracts other multiply-adds
 /// (another glibc build, musl, another system) fails it, and then every lane is that libm's:
-/// the results stay bit for bit the local `f64::sin_cos`, only slower.
+/// the results stay bit for bit the local `sincos`, only slower.
 #[cfg(target_arch = "x86_64")]
 fn vector_agrees() -> bool {
     static AGREES: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *AGREES.get_or_init(|| {
-        if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
-            return false;
-        }
+    super::vector_allowed(&AGREES, || {
         probe_arguments(false).chunks(4).all(|q| {
             let x: [f64; 4] = std::array::from_fn(|i| q.get(i).copied().unwrap_or(0.0));
-            // SAFETY: the CPU has just been checked to support AVX2 and FMA.
+            // SAFETY: `vector_allowed` runs this only where the CPU has AVX2 and FMA.
             let (s, c) = unsafe { sin_cos_lanes(x[0], x[1], x[2], x[3]) };
             (0..4).all(|i| {
                 let (ls, lc) = libm_sin_cos(x[i]);
@@ -100,6 +90,11 @@ fn vector_agrees() -> bool {
             })
         })
     })
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn vector_agrees() -> bool {
+    false
 }
 
 /// Arguments at and next to every threshold and table-row boundary, specials and a few
@@ -255,21 +250,7 @@ const REDUCE_BELOW: f64 = f64::from_bits(0x4199_21fb << 32); // 105414336 ("1054
 #[repr(align(32))]
 struct Table([[f64; 4]; 110]);
 
-static SINCOSTAB: Table = Table(table_from_bits(&SINCOSTAB_BITS));
-
-const fn table_from_bits(bits: &[[u64; 4]; 110]) -> [[f64; 4]; 110] {
-    let mut t = [[0.0; 4]; 110];
-    let mut i = 0;
-    while i < 110 {
-        let mut j = 0;
-        while j < 4 {
-            t[i][j] = f64::from_bits(bits[i][j]);
-            j += 1;
-        }
-        i += 1;
-    }
-    t
-}
+static SINCOSTAB: Table = Table(super::table_from_bits(&SINCOSTAB_BITS));
 
 #[rustfmt::skip]
 const SINCOSTAB_BITS: [[u64; 4]; 110] = [
