@@ -19,37 +19,29 @@ pub fn describe(project_root: Option<&Path>) -> String {
     }
 }
 
-/// The checked-out commit (12 hex digits) and whether tracked files differ from it.
+/// The checked-out commit (12 hex digits) and whether tracked files differ from it, remembered
+/// in `<root>/.buckle/git-state.json` while nothing git looks at changes (`git_state`).
 fn git_state(root: &Path) -> Option<(String, bool)> {
     let root = if root.as_os_str().is_empty() {
         Path::new(".")
     } else {
         root
     };
-    let git = |args: &[&str]| {
-        Command::new("git")
-            .arg("-C")
-            .arg(root)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    // One process for both (every run's products key includes them): porcelain v2 names the
-    // commit in its `# branch.oid` header, and every other line is a changed tracked file.
-    let status = git(&[
-        "status",
-        "--porcelain=v2",
-        "--branch",
-        "--untracked-files=no",
-    ])?;
-    let commit = status
-        .lines()
-        .find_map(|l| l.strip_prefix("# branch.oid "))
-        .filter(|oid| oid.len() >= 12 && oid.bytes().all(|b| b.is_ascii_hexdigit()))?;
-    let dirty = status.lines().any(|l| !l.starts_with('#'));
-    Some((commit[..12].to_string(), dirty))
+    let memo = root.join(".buckle").join("git-state.json");
+    let state = super::git_state::git_state(root, &memo, super::git_state::RACY_NS, &run_git)?;
+    Some((state.commit[..12].to_string(), state.dirty))
+}
+
+/// `git -C dir args`, its stdout if it succeeded.
+fn run_git(dir: &Path, args: &[&str]) -> Option<Vec<u8>> {
+    Command::new("git")
+        .arg("-C")
+        .arg(dir)
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| o.stdout)
 }
 
 #[cfg(test)]

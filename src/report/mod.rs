@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod code_version;
+mod git_state;
 pub mod html;
 mod numbers;
 pub mod paper_values;
