@@ -7,8 +7,21 @@ static ALLOCATOR: buckle::workflow::memory::TrackingAllocator =
     buckle::workflow::memory::TrackingAllocator;
 
 fn main() {
-    small_pages();
-    std::process::exit(buckle::cli::main(buckle::paper::app(), std::env::args_os()));
+    let code = buckle::cli::main(buckle::paper::app(), std::env::args_os());
+    exit_now(code);
+}
+
+/// Exit without the C library's exit handlers, once the standard streams are flushed. Every
+/// file buckle writes is complete (synced and renamed) before `cli::main` returns, and the
+/// cache lock is let go of; what the handlers would still do is mimalloc's clean-up, a
+/// hundred and fifty `madvise` calls returning pages of a heap the kernel is about to take
+/// back whole (strace of a forced Kirchhoff sweep: the last milliseconds of the process).
+fn exit_now(code: i32) -> ! {
+    use std::io::Write;
+    let _ = std::io::stdout().flush();
+    let _ = std::io::stderr().flush();
+    // SAFETY: `_exit` ends the process at once; nothing of ours runs after it.
+    unsafe { libc::_exit(code) }
 }
 
 /// Transparent huge pages off for this process and its children (`git`, Slurm's commands),
@@ -19,8 +32,18 @@ fn main() {
 /// 4 KiB pages (A/B, alternating, 60 runs each) a no-op took 8.4 ms against 9.4 ms and the
 /// forced Kirchhoff sweep 26.0 ms against 27.1 ms. A cold run was no slower: 13.4, 11.4 and
 /// 10.7 s against 14.6, 11.8 and 11.1 s with huge pages, in alternating pairs.
+///
+/// It runs from `.preinit_array`, before any constructor or allocation: the allocator's first
+/// heap is set up before `main`, and when this ran in `main` its first 2 MiB had already been
+/// zeroed as a huge page, half a millisecond of every start (`perf stat -r 100 buckle
+/// --version`: 2.9 ms with `MIMALLOC_ALLOW_THP=0` against 3.4 ms without).
 #[cfg(target_os = "linux")]
-fn small_pages() {
+#[used]
+#[unsafe(link_section = ".preinit_array")]
+static SMALL_PAGES_FIRST: extern "C" fn() = small_pages;
+
+#[cfg(target_os = "linux")]
+extern "C" fn small_pages() {
     // SAFETY: PR_SET_THP_DISABLE takes integers only and touches no memory of ours; on a
     // kernel without it the call fails and nothing changes.
     unsafe {
@@ -30,5 +53,3 @@ fn small_pages() {
     }
 }
 
-#[cfg(not(target_os = "linux"))]
-fn small_pages() {}
