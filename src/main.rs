@@ -52,4 +52,3 @@ extern "C" fn small_pages() {
         libc::prctl(libc::PR_SET_THP_DISABLE, on, unused, unused, unused);
     }
 }
-

@@ -8,7 +8,7 @@ use super::Common;
 use super::project::{Bind, Project, jobs};
 use crate::error::{Error, ErrorKind, Result};
 use crate::workflow::cache::atomic_write;
-use crate::workflow::record::{KEEP_RUNS, prune_runs, write_run};
+use crate::workflow::record::PendingRun;
 use crate::workflow::slurm::Slurm;
 use crate::workflow::{
     App, Engine, Executor, Local, Outcome, RunOutcome, RunView, products, results,
@@ -27,7 +27,7 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
     // meanwhile, on a thread of its own.
     let root = Project::locate(common)?.root;
     let stamp = std::thread::spawn(move || (app.stamp)(&root));
-    let (project, engine, outcome) = match choice {
+    let (project, engine, outcome, mut record) = match choice {
         ExecutorChoice::Local => execute(app, common, targets, &Local)?,
         ExecutorChoice::Slurm => {
             let slurm = slurm_for(common)?;
@@ -36,7 +36,18 @@ pub fn run(app: App, common: &Common, targets: &[String], choice: ExecutorChoice
     };
     let stamp = stamp.join().unwrap_or_else(|_| (app.stamp)(&project.root));
     let (mut engine, mut outcome) = (engine, outcome);
-    let code = finish(app, &project, &engine, &mut outcome, targets, &stamp);
+    let code = finish(
+        app,
+        &project,
+        &engine,
+        &mut outcome,
+        targets,
+        &stamp,
+        &mut record,
+    );
+    // the record is saved whatever became of the products (a failed run's too)
+    let saved = record.wait();
+    let code = code.and_then(|c| saved.map(|()| c));
     // The process exits with this code (`cli::main` is the body of one, `main.rs`), and the
     // kernel takes its memory back at once: freeing the engine's and the outcome's thousands
     // of allocations one by one was half a millisecond of a forced sweep. The cache lock is
@@ -73,39 +84,25 @@ fn slurm_for(common: &Common) -> Result<Slurm> {
     Ok(Slurm::new(exe, args, chdir, interrupted))
 }
 
-/// Run and write the run record; shared with `verify`.
+/// Run, and start saving the run record (the caller waits for it); shared with `verify`.
 pub fn execute(
     app: App,
     common: &Common,
     targets: &[String],
     executor: &dyn Executor,
-) -> Result<(Project, Engine, RunOutcome)> {
+) -> Result<(Project, Engine, RunOutcome, PendingRun)> {
     let mut project = Project::locate(common)?;
     let engine = project.engine(common, app, Bind::Run)?;
     let mut outcome = engine.run_lazy(targets, jobs(common), executor)?;
     // A targeted run's products need the whole workflow's plan (`Engine::widen`). It is made
-    // after the run, as `widen` would make it, but while the run record is written (which
-    // mostly waits on fsync, and plans read no run records), on a core the finished steps
-    // left idle: one after the other, they were a tenth of the forced sweep (issue 16).
-    // Once the record is written, the oldest run file is unlinked on a thread of its own too.
-    let widening = !targets.is_empty() && outcome.errors.is_empty();
-    let runs = project.runs_dir();
-    let (saved, whole) = std::thread::scope(|scope| {
-        let plan = widening.then(|| scope.spawn(|| engine.plan(&[])));
-        let saved = write_run(&runs, &outcome.record);
-        if let Ok(newest) = &saved {
-            let (runs, newest) = (&runs, newest.clone());
-            scope.spawn(move || prune_runs(runs, KEEP_RUNS, &newest));
-        }
-        let whole = plan.map(|h| {
-            h.join()
-                .unwrap_or_else(|_| Err(Error::failed("the whole workflow's plan panicked")))
-        });
-        (saved, whole)
-    });
-    saved?;
-    outcome.whole_plan = whole;
-    Ok((project, engine, outcome))
+    // here, as `widen` would make it, while the run record is saved on a thread of its own
+    // (which mostly waits on fsync, and plans read no run records): one after the other,
+    // they were a tenth of the forced sweep (issue 16).
+    let record = PendingRun::start(project.runs_dir(), &outcome.record)?;
+    if !targets.is_empty() && outcome.errors.is_empty() {
+        outcome.whole_plan = Some(engine.plan(&[]));
+    }
+    Ok((project, engine, outcome, record))
 }
 
 /// Report errors, or write results.json and the HTML report (unless they are the products of
@@ -118,6 +115,7 @@ pub fn finish(
     outcome: &mut RunOutcome,
     targets: &[String],
     stamp: &str,
+    record: &mut PendingRun,
 ) -> Result<i32> {
     let ran = outcome
         .record
@@ -171,6 +169,8 @@ pub fn finish(
         engine.widen(outcome, true)?;
         products_key = products::key(outcome, &engine.cache, &engine.overrides, stamp);
     }
+    // The products come after the record of the run that made them.
+    record.wait()?;
     // Written below: until both are, they are the products of no known key.
     products::forget(cache_root);
     let merged = results::with_provenance(results::merge(outcome)?, &engine.overrides)?;

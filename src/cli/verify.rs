@@ -178,7 +178,8 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
         );
     }
     let common = &common;
-    let (project, engine, mut outcome) = execute(app, common, &[], &crate::workflow::Local)?;
+    let (project, engine, mut outcome, mut record) =
+        execute(app, common, &[], &crate::workflow::Local)?;
     let code = finish(
         app,
         &project,
@@ -186,7 +187,10 @@ pub fn verify(app: App, common: &Common, bless: bool, reuse_cache: bool) -> Resu
         &mut outcome,
         &[],
         &(app.stamp)(&project.root),
-    )?;
+        &mut record,
+    );
+    let saved = record.wait();
+    let code = code.and_then(|c| saved.map(|()| c))?;
     if code != 0 {
         return Ok(code);
     }

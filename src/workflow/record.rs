@@ -88,11 +88,46 @@ pub fn run_path(dir: &Path, run_id: &str) -> PathBuf {
 /// a copy of a run file).
 pub fn write_run(dir: &Path, record: &RunRecord) -> Result<PathBuf> {
     let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
-    let run = run_path(dir, &record.run_id);
-    write_renamed(&run, &bytes)?;
-    point_last_at(dir, &run, &bytes)?;
+    write_run_bytes(dir, &record.run_id, &bytes)
+}
+
+fn write_run_bytes(dir: &Path, run_id: &str, bytes: &[u8]) -> Result<PathBuf> {
+    let run = run_path(dir, run_id);
+    write_renamed(&run, bytes)?;
+    point_last_at(dir, &run, bytes)?;
     sync_dir(dir);
     Ok(run)
+}
+
+/// A run record being saved ([`save_run`], keeping [`KEEP_RUNS`]) on a thread of its own:
+/// most of a save is waiting for fsync (4–8 ms on this machine's disk), during which
+/// `buckle run` plans the whole workflow and decides whether its products are up to date.
+/// [`PendingRun::wait`] before anything is written that should come after the record, and
+/// before the process ends.
+pub struct PendingRun(Option<std::thread::JoinHandle<Result<()>>>);
+
+impl PendingRun {
+    /// Serialise `record` now; write it and prune older runs of `dir` meanwhile.
+    pub fn start(dir: PathBuf, record: &RunRecord) -> Result<PendingRun> {
+        let bytes = serde_json::to_vec_pretty(record).map_err(|e| Error::failed(e.to_string()))?;
+        let run_id = record.run_id.clone();
+        let handle = std::thread::spawn(move || {
+            let run = write_run_bytes(&dir, &run_id, &bytes)?;
+            prune_runs(&dir, KEEP_RUNS, &run);
+            Ok(())
+        });
+        Ok(PendingRun(Some(handle)))
+    }
+
+    /// The save's outcome, once it is done; `Ok` on every later call.
+    pub fn wait(&mut self) -> Result<()> {
+        match self.0.take() {
+            None => Ok(()),
+            Some(h) => h
+                .join()
+                .unwrap_or_else(|_| Err(Error::failed("saving the run record panicked"))),
+        }
+    }
 }
 
 /// Remove all but the newest `keep` run files of `dir`, counting `newest` (the run being
