@@ -2,7 +2,6 @@
 //! folder, marked `+dirty` when tracked files differ from that commit.
 
 use std::path::Path;
-use std::process::Command;
 
 /// `buckle 0.1.0 (git 0123456789ab+dirty)`; without git or outside a repository, the crate
 /// version alone (the source fingerprint beside it still names the code exactly).
@@ -28,25 +27,19 @@ fn git_state(root: &Path) -> Option<(String, bool)> {
         root
     };
     let memo = root.join(".buckle").join("git-state.json");
-    let state = super::git_state::git_state(root, &memo, super::git_state::RACY_NS, &run_git)?;
+    let state = super::git_state::git_state(
+        root,
+        &memo,
+        super::git_state::RACY_NS,
+        &super::git_state::run_git,
+    )?;
     Some((state.commit[..12].to_string(), state.dirty))
-}
-
-/// `git -C dir args`, its stdout if it succeeded.
-fn run_git(dir: &Path, args: &[&str]) -> Option<Vec<u8>> {
-    Command::new("git")
-        .arg("-C")
-        .arg(dir)
-        .args(args)
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| o.stdout)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::process::Command;
 
     #[test]
     fn a_clean_and_an_edited_repository() {

@@ -23,6 +23,18 @@ use serde::{Deserialize, Serialize};
 /// Runs `git -C <dir> <args>`; its stdout when git succeeded.
 pub type GitRunner<'a> = &'a dyn Fn(&Path, &[&str]) -> Option<Vec<u8>>;
 
+/// The [`GitRunner`] of a run: `git -C dir args` on the `PATH`.
+pub fn run_git(dir: &Path, args: &[&str]) -> Option<Vec<u8>> {
+    std::process::Command::new("git")
+        .arg("-C")
+        .arg(dir)
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| o.stdout)
+}
+
 /// The checked-out commit (full hex) and whether tracked files differ from it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GitState {
@@ -235,16 +247,7 @@ mod tests {
     use std::cell::Cell;
     use std::process::Command;
 
-    fn real_git(dir: &Path, args: &[&str]) -> Option<Vec<u8>> {
-        Command::new("git")
-            .arg("-C")
-            .arg(dir)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| o.stdout)
-    }
+    use super::run_git as real_git;
 
     /// A repository with one commit of `a.txt` (its mtime long past, so that git's index is
     /// not racy and `git status` leaves it as it is), or `None` where git is missing (it is part of
