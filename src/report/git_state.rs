@@ -4,13 +4,15 @@
 //! Every run needs the stamp (it is part of the products key), and `git status` is a process
 //! of its own: ~6 ms of a core here, on a two-core machine where the forced Kirchhoff sweep's
 //! two compute threads wanted both (issue 16). What `git status --untracked-files=no` answers
-//! depends only on HEAD (and the ref it names), the index, the repository's config and the
-//! tracked files; git itself trusts a file unchanged while its `lstat` is (its index's stat
-//! data). So the answer is kept with the stat of each of those (size, mtime, ctime, inode, or
+//! depends only on HEAD (and the ref it names), the index, the repository's and the user's
+//! config and the tracked files; git itself trusts a file unchanged while its `lstat` is (its
+//! index's stat data). So the answer is kept with the stat of each of those (size, mtime, ctime, inode, or
 //! absence) taken *before* git was asked, and served again only while every one is the same
 //! and none had been modified within a second of that snapshot (git's "racily clean" rule:
 //! two edits in one timestamp tick would otherwise look alike). A changed index re-lists the
-//! tracked files, so a newly added file is watched from then on.
+//! tracked files, so a newly added file is watched from then on. A repository with a
+//! submodule (whose changes no stat of ours sees) or a tracked name that is not UTF-8 is
+//! never remembered: git is asked every time, as before.
 //!
 //! Reference: git's index stat data and racy-git handling, Documentation/technical/racy-git.txt
 //! in the git sources; `tests` check every kind of change against a real repository.
@@ -177,16 +179,17 @@ fn ask(root: &Path, key: &str, git: GitRunner) -> Option<(GitState, Option<Memo>
         {
             watched.push(common.join(r));
         }
-        let listed = git(&top, &["ls-files", "-z"])?;
-        watched.extend(
-            listed
-                .split(|&b| b == 0)
-                .filter(|n| !n.is_empty())
-                .map(|n| top.join(String::from_utf8_lossy(n).as_ref())),
-        );
+        watched.extend(user_config_files());
+        let listed = git(&top, &["ls-files", "-z", "--stage"])?;
+        let tracked = tracked_files(&listed);
+        let rememberable = tracked.is_some();
+        watched.extend(tracked.into_iter().flatten().map(|f| top.join(f)));
         let watched: Vec<(PathBuf, Option<Stat>)> =
             watched.into_iter().map(|p| (p.clone(), stat(&p))).collect();
         let now = status(root, git)?;
+        if !rememberable {
+            return Some((now, None));
+        }
         if stat(&git_dir.join("index")) == index_before {
             let memo = Memo {
                 root: key.to_string(),
@@ -199,6 +202,36 @@ fn ask(root: &Path, key: &str, git: GitRunner) -> Option<(GitState, Option<Memo>
         state = Some(now);
     }
     state.map(|s| (s, None))
+}
+
+/// The tracked files of `git ls-files -z --stage` output, or `None` if the memo cannot stand
+/// for `git status` here: a submodule (its changes are inside another repository, which no
+/// stat of ours sees) or a name that is not UTF-8 (kept as text in the memo).
+fn tracked_files(listed: &[u8]) -> Option<Vec<String>> {
+    listed
+        .split(|&b| b == 0)
+        .filter(|r| !r.is_empty())
+        .map(|record| {
+            // "<mode> <object> <stage>\t<path>"
+            let record = std::str::from_utf8(record).ok()?;
+            let (meta, path) = record.split_once('\t')?;
+            (!meta.starts_with("160000")).then(|| path.to_string())
+        })
+        .collect()
+}
+
+/// The user's and the system's git config, which also decide what `git status` reports
+/// (`core.autocrlf`, filters): watched like the repository's own.
+fn user_config_files() -> Vec<PathBuf> {
+    let mut files = vec![PathBuf::from("/etc/gitconfig")];
+    if let Some(home) = std::env::var_os("HOME") {
+        files.push(Path::new(&home).join(".gitconfig"));
+        files.push(Path::new(&home).join(".config").join("git").join("config"));
+    }
+    if let Some(xdg) = std::env::var_os("XDG_CONFIG_HOME") {
+        files.push(Path::new(&xdg).join("git").join("config"));
+    }
+    files
 }
 
 /// One `git status`: porcelain v2 names the commit in its `# branch.oid` header, and every
@@ -367,6 +400,50 @@ mod tests {
         // a.txt was written well within a second of the snapshot
         git_state(dir, &memo, RACY_NS, &git);
         assert!(calls.get() > after_first, "asked git again");
+    }
+
+    #[test]
+    fn a_submodule_or_a_name_not_utf8_is_never_remembered() {
+        let Some(repo) = repository() else { return };
+        let dir = repo.path();
+        let head = real_git(dir, &["rev-parse", "HEAD"]).unwrap();
+        let head = String::from_utf8(head).unwrap();
+        // a gitlink entry, as `git submodule add` leaves one
+        let link = format!("160000,{},sub", head.trim());
+        real_git(dir, &["update-index", "--add", "--cacheinfo", &link]).unwrap();
+        through_memo(dir);
+        assert!(through_memo(dir).1 > 0, "asked git again");
+
+        #[cfg(unix)]
+        {
+            use std::os::unix::ffi::OsStrExt;
+            let Some(repo) = repository() else { return };
+            let dir = repo.path();
+            let name = std::ffi::OsStr::from_bytes(b"n\xff.txt");
+            edit(&dir.join(name), "1");
+            let added = Command::new("git")
+                .arg("-C")
+                .arg(dir)
+                .arg("add")
+                .arg(name)
+                .status()
+                .unwrap();
+            assert!(added.success());
+            commit(dir);
+            through_memo(dir);
+            assert!(through_memo(dir).1 > 0, "asked git again");
+        }
+    }
+
+    #[test]
+    fn tracked_files_are_read_from_the_stage_listing() {
+        let listed = b"100644 0123 0\ta b.txt\x00100755 4567 0\tdir/x\x00";
+        assert_eq!(
+            tracked_files(listed),
+            Some(vec!["a b.txt".to_string(), "dir/x".to_string()])
+        );
+        assert_eq!(tracked_files(b"160000 89ab 0\tsub\0"), None);
+        assert_eq!(tracked_files(b""), Some(vec![]));
     }
 
     #[test]
