@@ -7,7 +7,10 @@ use buckle::libm4::atan2::atan2_4;
 
 #[path = "common/splitmix.rs"]
 mod splitmix;
+#[path = "common/sweep.rs"]
+mod sweep_totals;
 use splitmix::Rng;
+use sweep_totals::Totals;
 
 #[derive(Default)]
 struct Tally {
@@ -123,15 +126,8 @@ fn random_sweep() {
 /// Every count is `tenths` tenths of the full sweep's.
 fn sweep(tenths: u64) {
     let n = |full: u64| full * tenths / 10;
-    let mut total = Tally::default();
-    let mut report = |name: &str, t: Tally| {
-        println!(
-            "{name:<52} {:>11} pairs, {} mismatches",
-            t.values, t.mismatches
-        );
-        total.values += t.values;
-        total.mismatches += t.mismatches;
-    };
+    let mut total = Totals::new("pairs", 52);
+    let mut report = |name: &str, t: Tally| total.report(name, t.values, t.mismatches);
     let mut r = Rng(0x5eed);
 
     // The simulation: x = b₁·b₂ ≈ |b|² in (0.01, 10), y = b₁×b₂ mostly well below x.
@@ -288,11 +284,5 @@ fn sweep(tenths: u64) {
     }
     report("special values × special values", t);
 
-    println!(
-        "TOTAL {} pairs (vector path: {}), {} mismatches",
-        total.values,
-        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
-        total.mismatches
-    );
-    assert_eq!(total.mismatches, 0);
+    total.finish(buckle::libm4::atan2::vectorised());
 }

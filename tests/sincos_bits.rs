@@ -7,7 +7,10 @@ use buckle::libm4::sincos::{libm_sin_cos, sin_cos_4};
 
 #[path = "common/splitmix.rs"]
 mod splitmix;
+#[path = "common/sweep.rs"]
+mod sweep_totals;
 use splitmix::Rng;
+use sweep_totals::Totals;
 
 #[derive(Default)]
 struct Tally {
@@ -177,15 +180,8 @@ fn random_sweep() {
 /// Every count is `tenths` tenths of the full sweep's.
 fn sweep(tenths: u64) {
     let n = |full: u64| full * tenths / 10;
-    let mut total = Tally::default();
-    let mut report = |name: &str, t: Tally| {
-        println!(
-            "{name:<46} {:>11} arguments, {} mismatches",
-            t.values, t.mismatches
-        );
-        total.values += t.values;
-        total.mismatches += t.mismatches;
-    };
+    let mut total = Totals::new("arguments", 46);
+    let mut report = |name: &str, t: Tally| total.report(name, t.values, t.mismatches);
     let mut r = Rng(0x5eed);
 
     let mut t = Tally::default();
@@ -246,13 +242,7 @@ fn sweep(tenths: u64) {
     check_list(&mut t, &special());
     report("special values and thresholds ±3 ulps", t);
 
-    println!(
-        "TOTAL {} arguments (vector path: {}), {} mismatches",
-        total.values,
-        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
-        total.mismatches
-    );
-    assert_eq!(total.mismatches, 0);
+    total.finish(buckle::libm4::sincos::vectorised());
 }
 
 // glibc's own entry points; elsewhere there is nothing to compare them with.
