@@ -5,7 +5,8 @@
 use std::sync::OnceLock;
 
 use super::ProfileFitError;
-use super::model::{Stencil, sample_contour, sample_with, stencil};
+use super::model::{Stencil, sample_at, sample_contour, sample_with, stencil};
+use super::procrustes::Moments;
 use crate::dataset::schema::ContourRow;
 
 /// One frame of one event: points from head (index 0) to tail, in µm.
@@ -124,14 +125,42 @@ impl PreparedFrame {
     /// The model contour `vertices` (units of L) at this frame's points, scaled by `length`;
     /// identical to `model::sample_contour`, with the stencil computed once per frame.
     pub(crate) fn sample(&self, vertices: &[[f64; 2]], length: f64, out: &mut Vec<[f64; 2]>) {
+        match self.stencil_for(vertices.len()) {
+            Some(stencil) => sample_with(vertices, stencil, length, out),
+            None => sample_contour(vertices, &self.s, length, out),
+        }
+    }
+
+    /// The cached stencil if it was made for `vertices` points.
+    fn stencil_for(&self, vertices: usize) -> Option<&Stencil> {
         let (count, stencil) = self
             .stencil
             .0
-            .get_or_init(|| (vertices.len(), stencil(&self.s, vertices.len())));
-        if *count == vertices.len() {
-            sample_with(vertices, stencil, length, out);
-        } else {
-            sample_contour(vertices, &self.s, length, out);
+            .get_or_init(|| (vertices, stencil(&self.s, vertices)));
+        (*count == vertices).then_some(stencil)
+    }
+
+    /// Adds each point p_j paired with the model contour `vertices` at s_j (scaled by
+    /// `length`) to `moments` with weight `weight`·w_j: `sample` followed by `Moments::add`
+    /// point by point, the same operations in the same order (so the same bits), without
+    /// the sampled buffer in between.
+    pub(crate) fn add_moments(
+        &self,
+        vertices: &[[f64; 2]],
+        length: f64,
+        weight: f64,
+        moments: &mut Moments,
+    ) {
+        let made;
+        let stencil = match self.stencil_for(vertices.len()) {
+            Some(s) => s,
+            None => {
+                made = stencil(&self.s, vertices.len());
+                &made
+            }
+        };
+        for ((p, &at), w) in self.points.iter().zip(stencil).zip(&self.w) {
+            moments.add(weight * w, *p, sample_at(vertices, at, length));
         }
     }
 }

@@ -7,7 +7,7 @@
 use super::ProfileFitError;
 use super::contour::PreparedFrame;
 use super::minimise::nelder_mead;
-use super::model::{ProfileModel, penalty};
+use super::model::{ContourScratch, ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
 use crate::stats::quantile::quantile_sorted;
 
@@ -37,13 +37,10 @@ pub(crate) fn add_frame_moments(
     (ln_gamma, u): (f64, f64),
     weight: f64,
     moments: &mut Moments,
-    buf: &mut Vec<[f64; 2]>,
+    scratch: &mut ContourScratch,
 ) -> Result<(), ProfileFitError> {
-    let vertices = model.contour(ln_gamma, u)?;
-    frame.sample(&vertices, length_um, buf);
-    for ((p, q), w) in frame.points.iter().zip(buf.iter()).zip(&frame.w) {
-        moments.add(weight * w, *p, *q);
-    }
+    let vertices = model.contour_into(ln_gamma, u, scratch)?;
+    frame.add_moments(vertices, length_um, weight, moments);
     Ok(())
 }
 
@@ -54,13 +51,10 @@ pub(crate) fn grid_search(
     length_um: f64,
 ) -> [(f64, f64, f64); 2] {
     let mut best = [(0.0, 0.0, f64::INFINITY); 2];
-    let mut buf = Vec::with_capacity(frame.s.len());
     for &(lg, u, ref vertices) in model.nodes() {
-        frame.sample(vertices, length_um, &mut buf);
         let mut m = Moments::default();
-        for ((p, q), w) in frame.points.iter().zip(&buf).zip(&frame.w) {
-            m.add(*w, *p, *q);
-        }
+        // weight 1·w_j is w_j exactly
+        frame.add_moments(vertices, length_um, 1.0, &mut m);
         for (h, slot) in best.iter_mut().enumerate() {
             let r = m.solve(h == 1).residual;
             if r < slot.2 {
@@ -81,8 +75,18 @@ fn frame_cost(
 ) -> f64 {
     let (lo, hi) = model.ln_gamma_range();
     let mut m = Moments::default();
-    let mut buf = Vec::new();
-    if add_frame_moments(model, frame, length_um, (x[0], x[1]), 1.0, &mut m, &mut buf).is_err() {
+    let mut scratch = ContourScratch::default();
+    if add_frame_moments(
+        model,
+        frame,
+        length_um,
+        (x[0], x[1]),
+        1.0,
+        &mut m,
+        &mut scratch,
+    )
+    .is_err()
+    {
         return f64::INFINITY;
     }
     let base = m.solve(mirrored).residual;
@@ -115,8 +119,8 @@ pub(crate) fn refine_frame(
     let (lo, hi) = model.ln_gamma_range();
     let (lg, u) = (x[0].clamp(lo, hi), x[1].clamp(0.0, 1.0));
     let mut m = Moments::default();
-    let mut buf = Vec::new();
-    add_frame_moments(model, frame, length_um, (lg, u), 1.0, &mut m, &mut buf)?;
+    let mut scratch = ContourScratch::default();
+    add_frame_moments(model, frame, length_um, (lg, u), 1.0, &mut m, &mut scratch)?;
     let alignment = m.solve(mirrored);
     let gamma = lg.exp();
     Ok(FrameFit {

@@ -14,7 +14,7 @@ use super::ProfileFitError;
 use super::contour::PreparedFrame;
 use super::frame_fit::add_frame_moments;
 use super::minimise::nelder_mead;
-use super::model::{ProfileModel, penalty};
+use super::model::{ContourScratch, ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
 use crate::stats::quantile::quantile_sorted;
 
@@ -35,7 +35,7 @@ impl GlobalProblem<'_> {
     /// Pooled moments and the optimal placement at x (no penalty).
     pub fn alignment(&self, x: &[f64], weights: &[f64]) -> Result<Alignment, ProfileFitError> {
         let mut m = Moments::default();
-        let mut buf = Vec::new();
+        let mut scratch = ContourScratch::default();
         for (f, &w) in self.frames.iter().zip(weights) {
             if w > 0.0 {
                 let u = frame_fraction(x, f.time_s);
@@ -46,7 +46,7 @@ impl GlobalProblem<'_> {
                     (x[0], u),
                     w,
                     &mut m,
-                    &mut buf,
+                    &mut scratch,
                 )?;
             }
         }

@@ -16,7 +16,7 @@
 //! there (see `penalty`).
 
 use super::ProfileFitError;
-use crate::theory::sweep::{ProfileEntry, ProfileLibrary, contour_xy};
+use crate::theory::sweep::{ProfileEntry, ProfileLibrary, contour_xy, contour_xy_into};
 
 /// The profile library, sorted by Γ, with the interpolation of the module doc.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,6 +27,8 @@ pub struct ProfileModel {
     ln_excess: Vec<f64>,
     critical_gamma: f64,
     ln_t90: Vec<f64>,
+    /// exp(ln t₉₀) of each entry, as `phi` used to compute it on every call.
+    t90: Vec<f64>,
     /// Half-resolution models for the interpolation-error estimate; empty below 3 entries.
     coarse: Vec<ProfileModel>,
     /// (ln Γ_i, u_k, contour) of every library snapshot, computed once: the grid search of
@@ -85,7 +87,8 @@ impl ProfileModel {
             .entries
             .iter()
             .map(|e| e.times[e.times.len() - 1].ln())
-            .collect();
+            .collect::<Vec<f64>>();
+        let t90 = ln_t90.iter().map(|x| x.exp()).collect();
         // Two half-resolution models: even and odd library entries (both keep the first and
         // last Γ, so the range is unchanged), each with every other snapshot (first and last
         // kept).
@@ -135,6 +138,7 @@ impl ProfileModel {
             ln_excess,
             critical_gamma,
             ln_t90,
+            t90,
             coarse,
             nodes,
         })
@@ -194,28 +198,56 @@ impl ProfileModel {
 
     /// φ at the n midpoints for (ln Γ, u), u clamped to [0, 1].
     pub fn phi(&self, ln_gamma: f64, u: f64) -> Result<Vec<f64>, ProfileFitError> {
+        let mut phi = Vec::with_capacity(self.library.n);
+        self.phi_into(ln_gamma, u, &mut phi)?;
+        Ok(phi)
+    }
+
+    /// [`phi`](Self::phi) into `out`: the snapshot blends of both entries and the blend in
+    /// ln Γ in one pass, each value by the same operations as blending whole profiles one
+    /// after the other (so the same bits), without the three vectors per call.
+    fn phi_into(&self, ln_gamma: f64, u: f64, out: &mut Vec<f64>) -> Result<(), ProfileFitError> {
         let (i, w) = self.locate(ln_gamma);
         let u = if u.is_finite() {
             u.clamp(0.0, 1.0)
         } else {
             0.0
         };
-        let t90 = |k: usize| self.ln_t90[k].exp();
-        let a = self.library.profile(i, u * t90(i))?;
+        let (a0, a1, wa) = self.library.snapshot_bracket(i, u * self.t90[i])?;
+        out.clear();
         if w == 0.0 {
-            return Ok(a.phi);
+            out.extend(a0.iter().zip(a1).map(|(x, y)| (1.0 - wa) * x + wa * y));
+            return Ok(());
         }
-        let b = self.library.profile(i + 1, u * t90(i + 1))?;
-        Ok(a.phi
-            .iter()
-            .zip(&b.phi)
-            .map(|(x, y)| (1.0 - w) * x + w * y)
-            .collect())
+        let (b0, b1, wb) = self.library.snapshot_bracket(i + 1, u * self.t90[i + 1])?;
+        out.extend(
+            a0.iter()
+                .zip(a1)
+                .zip(b0.iter().zip(b1))
+                .map(|((a0, a1), (b0, b1))| {
+                    let x = (1.0 - wa) * a0 + wa * a1;
+                    let y = (1.0 - wb) * b0 + wb * b1;
+                    (1.0 - w) * x + w * y
+                }),
+        );
+        Ok(())
     }
 
     /// The contour (units of L, head at the origin, initial direction +x) at the segment ends.
     pub fn contour(&self, ln_gamma: f64, u: f64) -> Result<Vec<[f64; 2]>, ProfileFitError> {
         Ok(contour_xy(&self.phi(ln_gamma, u)?))
+    }
+
+    /// [`contour`](Self::contour) in the buffers of `scratch`, the same bits.
+    pub(crate) fn contour_into<'s>(
+        &self,
+        ln_gamma: f64,
+        u: f64,
+        scratch: &'s mut ContourScratch,
+    ) -> Result<&'s [[f64; 2]], ProfileFitError> {
+        self.phi_into(ln_gamma, u, &mut scratch.phi)?;
+        contour_xy_into(&scratch.phi, &mut scratch.vertices);
+        Ok(&scratch.vertices)
     }
 
     /// Head angle φ(s = 0) at (ln Γ, u), by the same second-order extrapolation from the first
@@ -243,6 +275,13 @@ impl ProfileModel {
             1.0 / (e.times.len() - 1) as f64,
         )
     }
+}
+
+/// Buffers one minimisation reuses for every contour it draws ([`ProfileModel::contour_into`]).
+#[derive(Debug, Default)]
+pub(crate) struct ContourScratch {
+    phi: Vec<f64>,
+    vertices: Vec<[f64; 2]>,
 }
 
 /// Library activities for fitting: Γ − Γc geometric, from `lo_ratio`·Γc to `hi_ratio`·Γc
@@ -303,13 +342,21 @@ pub(crate) fn sample_with(
     out: &mut Vec<[f64; 2]>,
 ) {
     out.clear();
-    out.extend(stencil.iter().map(|&(k, kb, r)| {
-        let (a, b) = (vertices[k], vertices[kb]);
-        [
-            length * (a[0] + r * (b[0] - a[0])),
-            length * (a[1] + r * (b[1] - a[1])),
-        ]
-    }));
+    out.extend(stencil.iter().map(|&at| sample_at(vertices, at, length)));
+}
+
+/// The polyline at one stencil point, scaled by `length`.
+#[inline(always)]
+pub(crate) fn sample_at(
+    vertices: &[[f64; 2]],
+    (k, kb, r): (usize, usize, f64),
+    length: f64,
+) -> [f64; 2] {
+    let (a, b) = (vertices[k], vertices[kb]);
+    [
+        length * (a[0] + r * (b[0] - a[0])),
+        length * (a[1] + r * (b[1] - a[1])),
+    ]
 }
 
 /// Quadratic penalty for leaving the box, scaled to the cost so it dominates any gain from

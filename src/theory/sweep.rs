@@ -191,6 +191,23 @@ impl ProfileLibrary {
     /// φ(s) of entry `index` at time t (units t₀), linear in t between snapshots; t is
     /// clamped to [0, t_90].
     pub fn profile(&self, index: usize, t: f64) -> Result<Profile, TheoryError> {
+        let (a, b, w) = self.snapshot_bracket(index, t)?;
+        let phi = a
+            .iter()
+            .zip(b)
+            .map(|(a, b)| (1.0 - w) * a + w * b)
+            .collect();
+        Ok(Profile { phi })
+    }
+
+    /// The two snapshots of entry `index` around time t (clamped to [0, t_90]) and the weight
+    /// w of the later one: [`profile`](Self::profile) is (1 − w)·a + w·b. The profile fit
+    /// blends these itself, without a vector per call.
+    pub fn snapshot_bracket(
+        &self,
+        index: usize,
+        t: f64,
+    ) -> Result<(&[f64], &[f64], f64), TheoryError> {
         let e = self
             .entries
             .get(index)
@@ -219,12 +236,7 @@ impl ProfileLibrary {
         let k = e.times.partition_point(|&x| x <= tq).clamp(1, m - 1);
         let (t0, t1) = (e.times[k - 1], e.times[k]);
         let w = if t1 > t0 { (tq - t0) / (t1 - t0) } else { 0.0 };
-        let phi = e.profiles[k - 1]
-            .iter()
-            .zip(&e.profiles[k])
-            .map(|(a, b)| (1.0 - w) * a + w * b)
-            .collect();
-        Ok(Profile { phi })
+        Ok((&e.profiles[k - 1], &e.profiles[k], w))
     }
 }
 
@@ -233,8 +245,16 @@ impl ProfileLibrary {
 /// sin and cos four angles at a time (`libm4::sincos`, libm's bits; a fifth of a profile
 /// fit's time went to them one by one).
 pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
-    let h = 1.0 / phi.len().max(1) as f64;
     let mut pts = Vec::with_capacity(phi.len() + 1);
+    contour_xy_into(phi, &mut pts);
+    pts
+}
+
+/// [`contour_xy`] into a buffer the caller keeps (the profile fit draws millions of contours).
+pub fn contour_xy_into(phi: &[f64], pts: &mut Vec<[f64; 2]>) {
+    let h = 1.0 / phi.len().max(1) as f64;
+    pts.clear();
+    pts.reserve(phi.len() + 1);
     let (mut x, mut y) = (0.0, 0.0);
     pts.push([x, y]);
     let mut step = |(sin, cos): (f64, f64)| {
@@ -252,7 +272,6 @@ pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
     for &p in chunks.remainder() {
         step(libm_sin_cos(p));
     }
-    pts
 }
 
 #[cfg(test)]
