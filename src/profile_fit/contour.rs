@@ -159,9 +159,13 @@ impl PreparedFrame {
                 &made
             }
         };
+        // in registers: through `&mut` each bounds check's panic path would make every sum
+        // be stored on every point
+        let mut m = *moments;
         for ((p, &at), w) in self.points.iter().zip(stencil).zip(&self.w) {
-            moments.add(weight * w, *p, sample_at(vertices, at, length));
+            m.add(weight * w, *p, sample_at(vertices, at, length));
         }
+        *moments = m;
     }
 }
 

@@ -251,26 +251,30 @@ pub fn contour_xy(phi: &[f64]) -> Vec<[f64; 2]> {
 }
 
 /// [`contour_xy`] into a buffer the caller keeps (the profile fit draws millions of contours).
+/// The running sums stay in locals and the points go to a sized slice: a closure pushing
+/// through `&mut` kept x and y in memory, a store and reload on every step of the chain.
 pub fn contour_xy_into(phi: &[f64], pts: &mut Vec<[f64; 2]>) {
     let h = 1.0 / phi.len().max(1) as f64;
     pts.clear();
-    pts.reserve(phi.len() + 1);
+    pts.resize(phi.len() + 1, [0.0, 0.0]);
+    let (first, rest) = pts.split_at_mut(1);
+    first[0] = [0.0, 0.0];
     let (mut x, mut y) = (0.0, 0.0);
-    pts.push([x, y]);
-    let mut step = |(sin, cos): (f64, f64)| {
-        x += h * cos;
-        y += h * sin;
-        pts.push([x, y]);
-    };
     let mut chunks = phi.chunks_exact(4);
-    for chunk in &mut chunks {
+    let mut out = rest.chunks_exact_mut(4);
+    for (chunk, dst) in (&mut chunks).zip(&mut out) {
         let (s, c) = sin_cos_4([chunk[0], chunk[1], chunk[2], chunk[3]]);
         for k in 0..4 {
-            step((s[k], c[k]));
+            x += h * c[k];
+            y += h * s[k];
+            dst[k] = [x, y];
         }
     }
-    for &p in chunks.remainder() {
-        step(libm_sin_cos(p));
+    for (&p, dst) in chunks.remainder().iter().zip(out.into_remainder()) {
+        let (s, c) = libm_sin_cos(p);
+        x += h * c;
+        y += h * s;
+        *dst = [x, y];
     }
 }
 
