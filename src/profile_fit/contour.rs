@@ -132,7 +132,7 @@ impl PreparedFrame {
     }
 
     /// The cached stencil if it was made for `vertices` points.
-    fn stencil_for(&self, vertices: usize) -> Option<&Stencil> {
+    pub(crate) fn stencil_for(&self, vertices: usize) -> Option<&Stencil> {
         let (count, stencil) = self
             .stencil
             .0

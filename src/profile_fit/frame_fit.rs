@@ -51,17 +51,16 @@ pub(crate) fn grid_search(
     length_um: f64,
 ) -> [(f64, f64, f64); 2] {
     let mut best = [(0.0, 0.0, f64::INFINITY); 2];
-    for &(lg, u, ref vertices) in model.nodes() {
-        let mut m = Moments::default();
-        // weight 1·w_j is w_j exactly
-        frame.add_moments(vertices, length_um, 1.0, &mut m);
+    let (nodes, contours) = model.nodes();
+    contours.for_each_moments(frame, length_um, |k, m| {
+        let (lg, u) = nodes[k];
         for (h, slot) in best.iter_mut().enumerate() {
             let r = m.solve(h == 1).residual;
             if r < slot.2 {
                 *slot = (lg, u, r);
             }
         }
-    }
+    });
     best
 }
 

@@ -21,6 +21,7 @@ pub mod frame_fit;
 pub mod global_fit;
 mod minimise;
 pub mod model;
+mod node_lanes;
 pub mod procrustes;
 pub mod synth;
 #[cfg(test)]

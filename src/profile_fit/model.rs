@@ -16,6 +16,7 @@
 //! there (see `penalty`).
 
 use super::ProfileFitError;
+use super::node_lanes::NodeLanes;
 use crate::theory::sweep::{ProfileEntry, ProfileLibrary, contour_xy, contour_xy_into};
 
 /// The profile library, sorted by Γ, with the interpolation of the module doc.
@@ -31,9 +32,11 @@ pub struct ProfileModel {
     t90: Vec<f64>,
     /// Half-resolution models for the interpolation-error estimate; empty below 3 entries.
     coarse: Vec<ProfileModel>,
-    /// (ln Γ_i, u_k, contour) of every library snapshot, computed once: the grid search of
-    /// every frame visits all of them (empty in the coarse models, which never grid-search).
-    nodes: Vec<(f64, f64, Vec<[f64; 2]>)>,
+    /// (ln Γ_i, u_k) of every library snapshot and their contours, computed once: the grid
+    /// search of every frame visits all of them (empty in the coarse models, which never
+    /// grid-search).
+    nodes: Vec<(f64, f64)>,
+    node_contours: NodeLanes,
 }
 
 impl ProfileModel {
@@ -116,7 +119,7 @@ impl ProfileModel {
             }
         }
         // only the full model grid-searches; the coarse ones are only minimised
-        let nodes = if with_coarse {
+        let snapshots: Vec<(f64, f64, Vec<[f64; 2]>)> = if with_coarse {
             library
                 .entries
                 .iter()
@@ -132,6 +135,8 @@ impl ProfileModel {
         } else {
             Vec::new()
         };
+        let node_contours = NodeLanes::new(snapshots.iter().map(|n| n.2.as_slice()));
+        let nodes = snapshots.iter().map(|n| (n.0, n.1)).collect();
         Ok(ProfileModel {
             library,
             ln_gamma,
@@ -141,6 +146,7 @@ impl ProfileModel {
             t90,
             coarse,
             nodes,
+            node_contours,
         })
     }
 
@@ -261,9 +267,9 @@ impl ProfileModel {
         })
     }
 
-    /// The library nodes (ln Γ_i, u_k, contour) used by the per-frame grid search.
-    pub(crate) fn nodes(&self) -> &[(f64, f64, Vec<[f64; 2]>)] {
-        &self.nodes
+    /// The library nodes (ln Γ_i, u_k) of the per-frame grid search, and their contours.
+    pub(crate) fn nodes(&self) -> (&[(f64, f64)], &NodeLanes) {
+        (&self.nodes, &self.node_contours)
     }
 
     /// Spacing of the library in ln Γ around `ln_gamma` and in u (for initial simplices).

@@ -36,17 +36,38 @@ pub struct Alignment {
 
 impl Moments {
     pub fn add(&mut self, w: f64, p: [f64; 2], q: [f64; 2]) {
-        self.w += w;
-        self.p[0] += w * p[0];
-        self.p[1] += w * p[1];
+        self.add_point(w, p);
         self.q[0] += w * q[0];
         self.q[1] += w * q[1];
-        self.pp += w * (p[0] * p[0] + p[1] * p[1]);
         self.qq += w * (q[0] * q[0] + q[1] * q[1]);
         self.xx += w * q[0] * p[0];
         self.yy += w * q[1] * p[1];
         self.xy += w * q[0] * p[1];
         self.yx += w * q[1] * p[0];
+    }
+
+    /// The sums of `add` that do not involve q: the same for every model contour a set of
+    /// points is compared with.
+    #[inline]
+    pub(crate) fn add_point(&mut self, w: f64, p: [f64; 2]) {
+        self.w += w;
+        self.p[0] += w * p[0];
+        self.p[1] += w * p[1];
+        self.pp += w * (p[0] * p[0] + p[1] * p[1]);
+    }
+
+    /// These point sums with the contour sums `s` = [Σw·q_x, Σw·q_y, Σw·|q|², Σw·q_x p_x,
+    /// Σw·q_y p_y, Σw·q_x p_y, Σw·q_y p_x] (each summed as `add` sums it).
+    pub(crate) fn with(&self, s: &[f64; 7]) -> Moments {
+        Moments {
+            q: [s[0], s[1]],
+            qq: s[2],
+            xx: s[3],
+            yy: s[4],
+            xy: s[5],
+            yx: s[6],
+            ..*self
+        }
     }
 
     /// The best rotation and translation (with or without reflection of q).
