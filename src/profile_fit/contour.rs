@@ -5,8 +5,7 @@
 use std::sync::OnceLock;
 
 use super::ProfileFitError;
-use super::model::{Stencil, sample_at, sample_contour, sample_with, stencil};
-use super::procrustes::Moments;
+use super::model::{Stencil, sample_contour, sample_with, stencil};
 use crate::dataset::schema::ContourRow;
 
 /// One frame of one event: points from head (index 0) to tail, in µm.
@@ -138,34 +137,6 @@ impl PreparedFrame {
             .0
             .get_or_init(|| (vertices, stencil(&self.s, vertices)));
         (*count == vertices).then_some(stencil)
-    }
-
-    /// Adds each point p_j paired with the model contour `vertices` at s_j (scaled by
-    /// `length`) to `moments` with weight `weight`·w_j: `sample` followed by `Moments::add`
-    /// point by point, the same operations in the same order (so the same bits), without
-    /// the sampled buffer in between.
-    pub(crate) fn add_moments(
-        &self,
-        vertices: &[[f64; 2]],
-        length: f64,
-        weight: f64,
-        moments: &mut Moments,
-    ) {
-        let made;
-        let stencil = match self.stencil_for(vertices.len()) {
-            Some(s) => s,
-            None => {
-                made = stencil(&self.s, vertices.len());
-                &made
-            }
-        };
-        // in registers: through `&mut` each bounds check's panic path would make every sum
-        // be stored on every point
-        let mut m = *moments;
-        for ((p, &at), w) in self.points.iter().zip(stencil).zip(&self.w) {
-            m.add(weight * w, *p, sample_at(vertices, at, length));
-        }
-        *moments = m;
     }
 }
 

@@ -9,7 +9,9 @@ use super::contour::PreparedFrame;
 use super::minimise::nelder_mead;
 use super::model::{ContourScratch, ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
+use super::sums::{ModelSums, add_model_sums, point_sums};
 use crate::stats::quantile::quantile_sorted;
+use std::cell::RefCell;
 
 /// The best theoretical profile for one frame on its own.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -29,19 +31,34 @@ pub struct FrameFit {
     pub n_points: usize,
 }
 
-/// Accumulates the moments of one frame against the model contour at `at` = (ln Γ, u).
-pub(crate) fn add_frame_moments(
+/// Adds the contour sums of one frame against the model contour at `at` = (ln Γ, u), with
+/// weight `weight` (`sums::add_model_sums`).
+pub(crate) fn add_frame_model_sums(
     model: &ProfileModel,
     frame: &PreparedFrame,
     length_um: f64,
     (ln_gamma, u): (f64, f64),
     weight: f64,
-    moments: &mut Moments,
+    sums: &mut ModelSums,
     scratch: &mut ContourScratch,
 ) -> Result<(), ProfileFitError> {
     let vertices = model.contour_into(ln_gamma, u, scratch)?;
-    frame.add_moments(vertices, length_um, weight, moments);
+    add_model_sums(frame, vertices, length_um, weight, sums);
     Ok(())
+}
+
+/// The frame's moments against the model at (ln Γ, u); `points` holds its point sums.
+fn frame_moments(
+    model: &ProfileModel,
+    frame: &PreparedFrame,
+    length_um: f64,
+    at: (f64, f64),
+    points: &Moments,
+    scratch: &mut ContourScratch,
+) -> Result<Moments, ProfileFitError> {
+    let mut sums = ModelSums::default();
+    add_frame_model_sums(model, frame, length_um, at, 1.0, &mut sums, scratch)?;
+    Ok(points.with(&sums))
 }
 
 /// Best (ln Γ, u, residual) over the library snapshots, for each handedness [plain, mirrored].
@@ -70,24 +87,14 @@ fn frame_cost(
     frame: &PreparedFrame,
     length_um: f64,
     mirrored: bool,
+    points: &Moments,
+    scratch: &mut ContourScratch,
     x: &[f64],
 ) -> f64 {
     let (lo, hi) = model.ln_gamma_range();
-    let mut m = Moments::default();
-    let mut scratch = ContourScratch::default();
-    if add_frame_moments(
-        model,
-        frame,
-        length_um,
-        (x[0], x[1]),
-        1.0,
-        &mut m,
-        &mut scratch,
-    )
-    .is_err()
-    {
+    let Ok(m) = frame_moments(model, frame, length_um, (x[0], x[1]), points, scratch) else {
         return f64::INFINITY;
-    }
+    };
     let base = m.solve(mirrored).residual;
     let excess =
         (lo - x[0]).max(0.0) + (x[0] - hi).max(0.0) + (-x[1]).max(0.0) + (x[1] - 1.0).max(0.0);
@@ -105,8 +112,14 @@ pub(crate) fn refine_frame(
     max_iters: u64,
 ) -> Result<FrameFit, ProfileFitError> {
     let (dg, du) = model.local_steps(start.0);
+    let mut points = Moments::default();
+    point_sums(frame, 1.0, &mut points);
+    let scratch = RefCell::new(ContourScratch::default());
     let (x, _) = nelder_mead(
-        |x| frame_cost(model, frame, length_um, mirrored, x),
+        |x| {
+            let scratch = &mut scratch.borrow_mut();
+            frame_cost(model, frame, length_um, mirrored, &points, scratch, x)
+        },
         &[start.0, start.1],
         &[0.5 * dg, 0.5 * du],
         max_iters,
@@ -117,9 +130,14 @@ pub(crate) fn refine_frame(
     })?;
     let (lo, hi) = model.ln_gamma_range();
     let (lg, u) = (x[0].clamp(lo, hi), x[1].clamp(0.0, 1.0));
-    let mut m = Moments::default();
-    let mut scratch = ContourScratch::default();
-    add_frame_moments(model, frame, length_um, (lg, u), 1.0, &mut m, &mut scratch)?;
+    let m = frame_moments(
+        model,
+        frame,
+        length_um,
+        (lg, u),
+        &points,
+        &mut scratch.borrow_mut(),
+    )?;
     let alignment = m.solve(mirrored);
     let gamma = lg.exp();
     Ok(FrameFit {

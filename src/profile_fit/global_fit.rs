@@ -12,11 +12,13 @@
 
 use super::ProfileFitError;
 use super::contour::PreparedFrame;
-use super::frame_fit::add_frame_moments;
+use super::frame_fit::add_frame_model_sums;
 use super::minimise::nelder_mead;
 use super::model::{ContourScratch, ProfileModel, penalty};
 use super::procrustes::{Alignment, Moments};
+use super::sums::{ModelSums, point_sums};
 use crate::stats::quantile::quantile_sorted;
+use std::cell::RefCell;
 
 #[derive(Clone, Copy)]
 pub(crate) struct GlobalProblem<'a> {
@@ -34,28 +36,56 @@ pub(crate) fn frame_fraction(x: &[f64], time_s: f64) -> f64 {
 impl GlobalProblem<'_> {
     /// Pooled moments and the optimal placement at x (no penalty).
     pub fn alignment(&self, x: &[f64], weights: &[f64]) -> Result<Alignment, ProfileFitError> {
+        let points = self.point_moments(weights);
+        self.alignment_with(x, weights, &points, &mut ContourScratch::default())
+    }
+
+    /// The point sums of the frames with weights (`sums::point_sums`): the same at every x.
+    fn point_moments(&self, weights: &[f64]) -> Moments {
         let mut m = Moments::default();
-        let mut scratch = ContourScratch::default();
+        for (f, &w) in self.frames.iter().zip(weights) {
+            if w > 0.0 {
+                point_sums(f, w, &mut m);
+            }
+        }
+        m
+    }
+
+    /// [`alignment`](Self::alignment) with the point sums of `weights` made beforehand.
+    fn alignment_with(
+        &self,
+        x: &[f64],
+        weights: &[f64],
+        points: &Moments,
+        scratch: &mut ContourScratch,
+    ) -> Result<Alignment, ProfileFitError> {
+        let mut sums = ModelSums::default();
         for (f, &w) in self.frames.iter().zip(weights) {
             if w > 0.0 {
                 let u = frame_fraction(x, f.time_s);
-                add_frame_moments(
+                add_frame_model_sums(
                     self.model,
                     f,
                     self.length_um,
                     (x[0], u),
                     w,
-                    &mut m,
-                    &mut scratch,
+                    &mut sums,
+                    scratch,
                 )?;
             }
         }
-        Ok(m.solve(self.mirrored))
+        Ok(points.with(&sums).solve(self.mirrored))
     }
 
     /// Summed residual plus the box penalty on ln Γ and on c ∈ [−1, 1].
-    pub fn cost(&self, x: &[f64], weights: &[f64]) -> f64 {
-        let base = match self.alignment(x, weights) {
+    fn cost(
+        &self,
+        x: &[f64],
+        weights: &[f64],
+        points: &Moments,
+        scratch: &mut ContourScratch,
+    ) -> f64 {
+        let base = match self.alignment_with(x, weights, points, scratch) {
             Ok(a) if a.residual.is_finite() && x[1].is_finite() => a.residual,
             _ => return f64::INFINITY,
         };
@@ -77,8 +107,10 @@ impl GlobalProblem<'_> {
         event: &str,
     ) -> Result<([f64; 3], f64), ProfileFitError> {
         let (dg, _) = self.model.local_steps(x0[0]);
+        let points = self.point_moments(weights);
+        let scratch = RefCell::new(ContourScratch::default());
         let (x, cost) = nelder_mead(
-            |x| self.cost(x, weights),
+            |x| self.cost(x, weights, &points, &mut scratch.borrow_mut()),
             x0,
             &[0.25 * dg, 0.1, 0.05],
             max_iters,

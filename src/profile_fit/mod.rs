@@ -23,6 +23,7 @@ mod minimise;
 pub mod model;
 mod node_lanes;
 pub mod procrustes;
+mod sums;
 pub mod synth;
 #[cfg(test)]
 mod tests;

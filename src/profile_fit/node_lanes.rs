@@ -14,6 +14,7 @@
 use super::contour::PreparedFrame;
 use super::model::stencil;
 use super::procrustes::Moments;
+use super::sums::{ModelSums, point_sums};
 
 /// Contours of the library snapshots, four per group: group g, vertex v holds the x and the y
 /// of snapshots 4g … 4g + 3 (the last group padded with copies of the last snapshot).
@@ -63,7 +64,8 @@ impl NodeLanes {
                 &made
             }
         };
-        let points = point_sums(frame);
+        let mut points = Moments::default();
+        point_sums(frame, 1.0, &mut points);
         for (g, group) in self.groups.chunks_exact(self.vertices.max(1)).enumerate() {
             let lanes = group_sums(group, frame, stencil, length);
             for (l, q) in lanes.iter().enumerate().take(self.nodes - 4 * g) {
@@ -72,19 +74,6 @@ impl NodeLanes {
         }
     }
 }
-
-/// Σw, Σw·p and Σw·|p|² of a frame, summed as `Moments::add` sums them.
-fn point_sums(frame: &PreparedFrame) -> Moments {
-    let mut m = Moments::default();
-    for (p, &w) in frame.points.iter().zip(&frame.w) {
-        m.add_point(w, *p);
-    }
-    m
-}
-
-/// The contour-dependent sums of one lane: Σw·q, Σw·|q|², Σw·q_x p_x, Σw·q_y p_y,
-/// Σw·q_x p_y, Σw·q_y p_x.
-pub(crate) type ModelSums = [f64; 7];
 
 fn group_sums(
     group: &[[[f64; 4]; 2]],
@@ -112,8 +101,8 @@ fn group_sums_avx2(
     length: f64,
 ) -> [ModelSums; 4] {
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd,
-        _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd,
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd, _mm256_sub_pd,
     };
     let load = |v: &[f64; 4]| -> __m256d {
         // SAFETY: `v` is four readable doubles.
@@ -128,7 +117,11 @@ fn group_sums_avx2(
         let r = _mm256_set1_pd(r);
         let qx = mul(length, add(ax, mul(r, sub(bx, ax))));
         let qy = mul(length, add(ay, mul(r, sub(by, ay))));
-        let (w, px, py) = (_mm256_set1_pd(w), _mm256_set1_pd(p[0]), _mm256_set1_pd(p[1]));
+        let (w, px, py) = (
+            _mm256_set1_pd(w),
+            _mm256_set1_pd(p[0]),
+            _mm256_set1_pd(p[1]),
+        );
         let (wqx, wqy) = (mul(w, qx), mul(w, qy));
         sums[0] = add(sums[0], wqx);
         sums[1] = add(sums[1], wqy);
@@ -181,14 +174,14 @@ fn group_sums_body(
 
 #[cfg(test)]
 mod tests {
-    use super::super::contour::prepare_frame;
     use super::super::contour::MeasuredFrame;
+    use super::super::contour::prepare_frame;
     use super::*;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    /// Every snapshot's moments from the lanes equal, bit for bit, `add_moments` on that
-    /// snapshot's contour (the scalar path), for node counts that fill the last group and that
+    /// Every snapshot's moments from the lanes equal, bit for bit, `Moments::add` over that
+    /// snapshot's contour sampled at the frame's points (the scalar path), for node counts that fill the last group and that
     /// leave it part empty, on a frame whose points fall on and between vertices.
     #[test]
     fn the_lanes_are_the_scalar_grid() {
@@ -207,14 +200,23 @@ mod tests {
                 frame: 3,
                 time_s: 1.0,
                 points_um: (0..40)
-                    .map(|j| [j as f64 * 2.5 + rng.random_range(-0.3..0.3), rng.random_range(-9.0..9.0)])
+                    .map(|j| {
+                        [
+                            j as f64 * 2.5 + rng.random_range(-0.3..0.3),
+                            rng.random_range(-9.0..9.0),
+                        ]
+                    })
                     .collect(),
             };
             let frame = prepare_frame(&measured, [1.5, -2.0], &[true; 40], None).unwrap();
             let mut seen = 0;
             lanes.for_each_moments(&frame, 123.4, |k, m| {
                 let mut want = Moments::default();
-                frame.add_moments(&contours[k], 123.4, 1.0, &mut want);
+                let mut sampled = Vec::new();
+                frame.sample(&contours[k], 123.4, &mut sampled);
+                for ((p, q), w) in frame.points.iter().zip(&sampled).zip(&frame.w) {
+                    want.add(*w, *p, *q);
+                }
                 assert_eq!(format!("{m:?}"), format!("{want:?}"), "node {k}");
                 assert_eq!(*m, want);
                 assert_eq!(k, seen);
