@@ -87,6 +87,18 @@ impl Darkness {
         let (fx, fy) = (x - 0.5, y - 0.5);
         let (i0, j0) = (floor_exact(fx), floor_exact(fy));
         let (tx, ty) = (fx - i0, fy - j0);
+        // All four pixels inside: the clamps below change nothing, so index directly.
+        if i0 >= 0.0
+            && j0 >= 0.0
+            && i0 + 1.0 <= (self.w - 1) as f64
+            && j0 + 1.0 <= (self.h - 1) as f64
+        {
+            let k = j0 as usize * self.w + i0 as usize;
+            let p = |k: usize| f64::from(self.d[k]);
+            let a = p(k) * (1.0 - tx) + p(k + 1) * tx;
+            let b = p(k + self.w) * (1.0 - tx) + p(k + self.w + 1) * tx;
+            return a * (1.0 - ty) + b * ty;
+        }
         let get = |i: f64, j: f64| {
             let (i, j) = (
                 i.clamp(0.0, (self.w - 1) as f64) as usize,
@@ -131,15 +143,18 @@ fn illumination(pixels: &[u8], w: usize) -> [f64; 3] {
     }
     let mut m = [[0.0f64; 3]; 3];
     let mut r = [0.0f64; 3];
-    for (k, &v) in pixels.iter().enumerate() {
-        if v < median {
-            continue;
-        }
-        let x = [1.0, (k % w) as f64, (k / w) as f64];
-        for a in 0..3 {
-            r[a] += x[a] * f64::from(v);
-            for b in 0..3 {
-                m[a][b] += x[a] * x[b];
+    // row by row, in pixel order: the column and row without a division per pixel
+    for (j, row) in pixels.chunks(w.max(1)).enumerate() {
+        for (i, &v) in row.iter().enumerate() {
+            if v < median {
+                continue;
+            }
+            let x = [1.0, i as f64, j as f64];
+            for a in 0..3 {
+                r[a] += x[a] * f64::from(v);
+                for b in 0..3 {
+                    m[a][b] += x[a] * x[b];
+                }
             }
         }
     }
@@ -154,11 +169,13 @@ fn illumination(pixels: &[u8], w: usize) -> [f64; 3] {
 fn darkness(pixels: &[u8], w: usize, h: usize, smoothing_px: f64) -> Darkness {
     let plane = illumination(pixels, w);
     let raw: Vec<f32> = pixels
-        .iter()
+        .chunks(w.max(1))
         .enumerate()
-        .map(|(k, &v)| {
-            let i0 = plane[0] + plane[1] * (k % w) as f64 + plane[2] * (k / w) as f64;
-            (1.0 - f64::from(v) / i0.max(1.0)) as f32
+        .flat_map(|(j, row)| {
+            row.iter().enumerate().map(move |(i, &v)| {
+                let i0 = plane[0] + plane[1] * i as f64 + plane[2] * j as f64;
+                (1.0 - f64::from(v) / i0.max(1.0)) as f32
+            })
         })
         .collect();
     // imageproc's `gaussian_blur_f32`, bit for bit (`blur`)
@@ -386,15 +403,15 @@ pub fn extract_midline(
         return Err(MidlineError::TooShort(path.len()));
     }
     let px = |k: usize| [(k % w) as f64 + 0.5, (k / w) as f64 + 0.5];
-    let border = |k: usize| {
-        let (i, j) = (k % w, k / w);
-        i == 0 || j == 0 || i + 1 == w || j + 1 == h
-    };
+    // The border's pixels, not every pixel tested for being one (w, h ≥ 3).
+    let border = (0..w)
+        .chain((h - 1) * w..h * w)
+        .chain((1..h - 1).flat_map(|j| [j * w, j * w + w - 1]));
     let touches = |end: usize| {
         // The component meets the border within a few px of this end of the path.
         let e = px(end);
-        inside.iter().enumerate().any(|(k, &ins)| {
-            ins && border(k) && {
+        border.clone().any(|k| {
+            inside[k] && {
                 let q = px(k);
                 (q[0] - e[0]).hypot(q[1] - e[1]) < 4.0
             }
