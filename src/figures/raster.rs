@@ -214,20 +214,76 @@ pub fn render_frame(
         }
     }
     let (gc, gs) = (cam.gradient_angle_rad.cos(), cam.gradient_angle_rad.sin());
+    let us: Vec<f64> = (0..w).map(|i| (i as f64 + 0.5) / w as f64 - 0.5).collect();
     let mut out = Vec::with_capacity(w * h);
-    for j in 0..h {
+    let (mut z, mut levels) = (vec![0.0; w], vec![0.0; w]);
+    for (j, t) in transmission.chunks_exact(w).enumerate() {
         let v = (j as f64 + 0.5) / h as f64 - 0.5;
-        for i in 0..w {
-            let u = (i as f64 + 0.5) / w as f64 - 0.5;
-            let lambda = cam.background_electrons
-                * (1.0 + cam.background_gradient * (u * gc + v * gs))
-                * transmission[j * w + i];
-            let z: f64 = rng.sample(StandardNormal);
-            let electrons = lambda + lambda.max(0.0).sqrt() * z;
-            out.push(grey_level(electrons / cam.electrons_per_level));
-        }
+        // the row's normals first, in pixel order: the draws are those of one per pixel
+        z.iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
+        camera_row(&mut levels, &us, t, &z, v * gs, gc, cam);
+        out.extend(levels.iter().map(|&l| grey_level(l)));
     }
     Ok(out)
+}
+
+/// The camera's grey level (before rounding) of one row: Poisson-like shot noise around the
+/// expected electrons λ = background·(1 + gradient·(u·cos + v·sin))·transmission. Compiled
+/// for AVX2 where the CPU has it: the square roots and divisions are four-lane vector
+/// instructions, which round exactly as the scalar ones (no FMA is enabled, and Rust never
+/// contracts), so the frame is the same byte for byte.
+fn camera_row(
+    out: &mut [f64],
+    us: &[f64],
+    transmission: &[f64],
+    z: &[f64],
+    v_sin: f64,
+    cos: f64,
+    cam: &Camera,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { camera_row_avx2(out, us, transmission, z, v_sin, cos, cam) };
+        return;
+    }
+    camera_row_body(out, us, transmission, z, v_sin, cos, cam);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn camera_row_avx2(
+    out: &mut [f64],
+    us: &[f64],
+    transmission: &[f64],
+    z: &[f64],
+    v_sin: f64,
+    cos: f64,
+    cam: &Camera,
+) {
+    camera_row_body(out, us, transmission, z, v_sin, cos, cam);
+}
+
+#[inline(always)]
+fn camera_row_body(
+    out: &mut [f64],
+    us: &[f64],
+    transmission: &[f64],
+    z: &[f64],
+    v_sin: f64,
+    cos: f64,
+    cam: &Camera,
+) {
+    let (bg, grad, per_level) = (
+        cam.background_electrons,
+        cam.background_gradient,
+        cam.electrons_per_level,
+    );
+    for (((o, &u), &t), &z) in out.iter_mut().zip(us).zip(transmission).zip(z) {
+        let lambda = bg * (1.0 + grad * (u * cos + v_sin)) * t;
+        let electrons = lambda + lambda.max(0.0).sqrt() * z;
+        *o = electrons / per_level;
+    }
 }
 
 /// `d2[k] = min(d2[k], |(xs[k], y) − segment ab|²)` along one row of pixels: the inner loop
