@@ -45,14 +45,48 @@ fn cross_and_dot(b1: Vec2, b2: Vec2) -> (f64, f64) {
     (b1.x * b2.y - b1.y * b2.x, b1.dot(&b2))
 }
 
-/// `∂ angle(b)/∂b = (−b_y, b_x)/|b|²`.
-#[inline]
+/// `∂ angle(b)/∂b = (−b_y, b_x)/|b|²`: the definition `bond_angle_gradients` is tested
+/// against.
+#[cfg(test)]
 fn angle_gradient(b: Vec2) -> Vec2 {
     let n2 = b.norm_squared();
     if n2 == 0.0 {
         Vec2::zeros()
     } else {
         Vec2::new(-b.y, b.x) / n2
+    }
+}
+
+/// [`angle_gradient`] of every bond b_k = x_{k+1} − x_k, in AVX2 lanes where the CPU has
+/// them: two divisions per bond, every step, in four-lane vectors that round exactly as the
+/// scalar ones (no FMA is enabled, and Rust never contracts), the same bits
+/// (`vector_gradients_are_angle_gradient`).
+fn bond_angle_gradients(positions: &[Vec2], out: &mut [Vec2]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { bond_angle_gradients_avx2(positions, out) };
+        return;
+    }
+    bond_angle_gradients_body(positions, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn bond_angle_gradients_avx2(positions: &[Vec2], out: &mut [Vec2]) {
+    bond_angle_gradients_body(positions, out);
+}
+
+/// `angle_gradient` without a branch, so that it vectorises.
+#[inline(always)]
+fn bond_angle_gradients_body(positions: &[Vec2], out: &mut [Vec2]) {
+    for (g, w) in out.iter_mut().zip(positions.windows(2)) {
+        let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
+        let n2 = bx * bx + by * by;
+        let (gx, gy) = (-by / n2, bx / n2);
+        let keep = n2 != 0.0;
+        g.x = if keep { gx } else { 0.0 };
+        g.y = if keep { gy } else { 0.0 };
     }
 }
 
@@ -73,7 +107,8 @@ impl Bending {
     fn angles(&mut self, positions: &[Vec2]) {
         self.grad.clear();
         self.grad
-            .extend(positions.windows(2).map(|w| angle_gradient(w[1] - w[0])));
+            .resize(positions.len().saturating_sub(1), Vec2::zeros());
+        bond_angle_gradients(positions, &mut self.grad);
         self.psi.clear();
         self.psi.push(0.0);
         // Four joints at a time (`atan2_4`: libm's bits in ≈ 60 % of the time of four calls,
@@ -176,6 +211,30 @@ impl Effect for Bending {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The bonds' angle gradients from the vector path equal `angle_gradient` bit for bit,
+    /// with a zero-length bond and signed zeros among random ones.
+    #[test]
+    fn vector_gradients_are_angle_gradient() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        let mut x: Vec<Vec2> = (0..31)
+            .map(|_| Vec2::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)))
+            .collect();
+        x[7] = x[6];
+        x[12] = Vec2::new(0.0, -0.0);
+        x[13] = Vec2::new(-0.0, 0.0);
+        let mut got = vec![Vec2::zeros(); 30];
+        bond_angle_gradients(&x, &mut got);
+        for (k, g) in got.iter().enumerate() {
+            let w = angle_gradient(x[k + 1] - x[k]);
+            assert_eq!(
+                [g.x.to_bits(), g.y.to_bits()],
+                [w.x.to_bits(), w.y.to_bits()],
+                "{k}"
+            );
+        }
+    }
 
     #[test]
     fn force_is_minus_gradient_and_zero_when_straight() {

@@ -9,6 +9,10 @@ use crate::simulate::banded::{BlockBand, Mat2};
 pub struct Bonds {
     k_bond: f64,
     rest_length: f64,
+    /// Per bond, the force on its first bead and the bond's length (0: coincident beads, no
+    /// force).
+    pull: Vec<Vec2>,
+    length: Vec<f64>,
 }
 
 impl Bonds {
@@ -16,7 +20,33 @@ impl Bonds {
         Self {
             k_bond,
             rest_length,
+            pull: Vec::new(),
+            length: Vec::new(),
         }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn bond_pulls_avx2(positions: &[Vec2], k: f64, rest: f64, pull: &mut [Vec2], length: &mut [f64]) {
+    bond_pulls(positions, k, rest, pull, length);
+}
+
+/// Per bond b = x_{k+1} − x_k with r = |b| (as nalgebra's `norm` makes it), the pull
+/// b·(k_bond (r − rest)/r) on bead k: tension > 0 pulls the pair together. Without a branch,
+/// so that it vectorises; where r = 0 (coincident beads, no direction) the caller adds nothing.
+#[inline(always)]
+fn bond_pulls(positions: &[Vec2], k: f64, rest: f64, pull: &mut [Vec2], length: &mut [f64]) {
+    for ((f, r), w) in pull
+        .iter_mut()
+        .zip(length.iter_mut())
+        .zip(positions.windows(2))
+    {
+        let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
+        *r = (bx * bx + by * by).sqrt();
+        let c = k * (*r - rest) / *r;
+        f.x = bx * c;
+        f.y = by * c;
     }
 }
 
@@ -25,17 +55,27 @@ impl Effect for Bonds {
         "bonds"
     }
 
+    /// The bonds' forces first (square roots and divisions in AVX2 lanes where the CPU has
+    /// them, the same bits as one at a time), then added along the chain in bond order.
     fn add_forces(&mut self, positions: &[Vec2], forces: &mut [Vec2]) {
-        for k in 0..positions.len().saturating_sub(1) {
-            let b = positions[k + 1] - positions[k];
-            let r = b.norm();
-            if r == 0.0 {
-                continue; // coincident beads: direction undefined, force left at zero
+        let bonds = positions.len().saturating_sub(1);
+        self.pull.resize(bonds, Vec2::zeros());
+        self.length.resize(bonds, 0.0);
+        let (k, rest) = (self.k_bond, self.rest_length);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { bond_pulls_avx2(positions, k, rest, &mut self.pull, &mut self.length) };
+        } else {
+            bond_pulls(positions, k, rest, &mut self.pull, &mut self.length);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        bond_pulls(positions, k, rest, &mut self.pull, &mut self.length);
+        for (i, (f, &r)) in self.pull.iter().zip(&self.length).enumerate() {
+            if r != 0.0 {
+                forces[i] += f;
+                forces[i + 1] -= f;
             }
-            // Tension > 0 pulls the pair together.
-            let f = b * (self.k_bond * (r - self.rest_length) / r);
-            forces[k] += f;
-            forces[k + 1] -= f;
         }
     }
 
@@ -82,6 +122,41 @@ impl Effect for Bonds {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The forces equal the one-bond-at-a-time definition (`b·(k(r − L)/r)` with nalgebra's
+    /// `norm`, added to bead k and taken from bead k + 1, coincident beads skipped) bit for
+    /// bit, on a random chain with a coincident pair and a signed zero.
+    #[test]
+    fn forces_are_the_bond_by_bond_sums() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut x: Vec<Vec2> = (0..29)
+            .map(|_| Vec2::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0)))
+            .collect();
+        x[5] = x[4];
+        x[9] = Vec2::new(-0.0, 0.0);
+        let mut bonds = Bonds::new(2.0e4, 0.5);
+        let start: Vec<Vec2> = (0..29).map(|i| Vec2::new(-0.0, i as f64 * 0.1)).collect();
+        let mut got = start.clone();
+        bonds.add_forces(&x, &mut got);
+        let mut want = start;
+        for k in 0..28 {
+            let b = x[k + 1] - x[k];
+            let r = b.norm();
+            if r == 0.0 {
+                continue;
+            }
+            let f = b * (2.0e4 * (r - 0.5) / r);
+            want[k] += f;
+            want[k + 1] -= f;
+        }
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!(
+                [g.x.to_bits(), g.y.to_bits()],
+                [w.x.to_bits(), w.y.to_bits()]
+            );
+        }
+    }
 
     #[test]
     fn force_is_minus_gradient_of_energy() {
