@@ -394,8 +394,22 @@ fn bootstrap(
     rng: &mut ChaCha8Rng,
     ev: &str,
 ) -> Result<Vec<[f64; 3]>, ProfileFitError> {
-    let n = problem.frames.len();
-    let mut reps: Vec<[f64; 3]> = Vec::with_capacity(options.bootstrap_replicates);
+    bootstrap_weights(problem.frames.len(), options, rng, ev)?
+        .iter()
+        .map(|weights| Ok(problem.minimise(x, weights, options.global_iters, ev)?.0))
+        .collect()
+}
+
+/// The replicates' frame weights: n frames drawn with replacement, redrawn while fewer than
+/// two distinct frames are drawn. Only these use `rng`, so a fit that is refitted can make
+/// the same draws without minimising them (`fit_event`).
+fn bootstrap_weights(
+    n: usize,
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+    ev: &str,
+) -> Result<Vec<Vec<f64>>, ProfileFitError> {
+    let mut reps = Vec::with_capacity(options.bootstrap_replicates);
     for _ in 0..options.bootstrap_replicates {
         let mut weights = vec![0.0; n];
         let mut drawn = false;
@@ -415,7 +429,7 @@ fn bootstrap(
                 why: "no bootstrap sample with two distinct frames".into(),
             });
         }
-        reps.push(problem.minimise(x, &weights, options.global_iters, ev)?.0);
+        reps.push(weights);
     }
     Ok(reps)
 }
@@ -496,14 +510,29 @@ pub fn fit_event(
         return fit_kept(model, contours, length_um, bending_modulus_Jm, options, rng);
     }
     let (kept, mut trimming) = trim_by_head(contours);
-    let first = fit_kept(model, &kept, length_um, bending_modulus_Jm, options, rng)?;
+    let first = optimum(model, &kept, length_um, bending_modulus_Jm, options)?;
     let bad = residual_outliers(&first.frame_rms_um);
     let min_frames = options.min_frames.max(2);
-    if bad.is_empty() || first.n_frames - bad.len() < min_frames {
+    if bad.is_empty() || first.prepared.len() - bad.len() < min_frames {
+        let first = finish(
+            model,
+            &kept,
+            first,
+            length_um,
+            bending_modulus_Jm,
+            options,
+            rng,
+        )?;
         trimming.partial = first.trimming.partial;
         return Ok(EventFit { trimming, ..first });
     }
-    let drop: Vec<u32> = bad.iter().map(|&k| first.frames[k].frame).collect();
+    // The first fit is refitted without these frames, so its bootstrap and library refits
+    // would be thrown away: only its random draws are made, so that the refit's bootstrap
+    // draws what it always drew. (One difference from running them: a first fit whose
+    // bootstrap or coarse refit would have failed no longer fails the event; neither
+    // minimisation can fail from a finite optimum, see `GlobalProblem::minimise`.)
+    bootstrap_weights(first.prepared.len(), options, rng, &kept.event)?;
+    let drop: Vec<u32> = bad.iter().map(|&k| first.frame_fits[k].frame).collect();
     let fewer = EventContours {
         event: kept.event.clone(),
         frames: kept
@@ -529,6 +558,42 @@ fn fit_kept(
     options: &FitOptions,
     rng: &mut ChaCha8Rng,
 ) -> Result<EventFit, ProfileFitError> {
+    let at = optimum(model, contours, length_um, bending_modulus_Jm, options)?;
+    finish(
+        model,
+        contours,
+        at,
+        length_um,
+        bending_modulus_Jm,
+        options,
+        rng,
+    )
+}
+
+/// A fit up to its full-data optimum: what decides whether frames are refitted.
+struct Optimum {
+    prepared: Vec<PreparedFrame>,
+    frame_fits: Vec<FrameFit>,
+    mirrored: bool,
+    n_outliers: usize,
+    partial: Vec<u32>,
+    offset: [f64; 2],
+    x: [f64; 3],
+    alignment: Alignment,
+    overlays: Vec<FrameOverlay>,
+    residual: f64,
+    frame_rms_um: Vec<f64>,
+}
+
+/// Per-frame fits, the global fit and its overlays (no random draws).
+#[allow(non_snake_case)]
+fn optimum(
+    model: &ProfileModel,
+    contours: &EventContours,
+    length_um: f64,
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+) -> Result<Optimum, ProfileFitError> {
     validate(contours, length_um, bending_modulus_Jm, options)?;
     let ev = contours.event.as_str();
     let gc = critical_gamma()?;
@@ -601,6 +666,55 @@ fn fit_kept(
         });
     }
     let alignment = problem.alignment(&x, &ones)?;
+    let (overlays, residual, frame_rms_um) =
+        overlays(model, contours, &prepared, &x, &alignment, &prep)?;
+    Ok(Optimum {
+        prepared,
+        frame_fits,
+        mirrored,
+        n_outliers,
+        partial,
+        offset,
+        x,
+        alignment,
+        overlays,
+        residual,
+        frame_rms_um,
+    })
+}
+
+/// The bootstrap and library-error refits around the optimum, and the physical parameters.
+#[allow(non_snake_case)]
+fn finish(
+    model: &ProfileModel,
+    contours: &EventContours,
+    at: Optimum,
+    length_um: f64,
+    bending_modulus_Jm: f64,
+    options: &FitOptions,
+    rng: &mut ChaCha8Rng,
+) -> Result<EventFit, ProfileFitError> {
+    let ev = contours.event.as_str();
+    let gc = critical_gamma()?;
+    let Optimum {
+        prepared,
+        frame_fits,
+        mirrored,
+        n_outliers,
+        partial,
+        offset,
+        x,
+        alignment,
+        overlays,
+        residual,
+        frame_rms_um,
+    } = at;
+    let problem = GlobalProblem {
+        model,
+        frames: &prepared,
+        length_um,
+        mirrored,
+    };
     let reps = bootstrap(&problem, &x, options, rng, ev)?;
 
     let n = prepared.len();
@@ -622,8 +736,6 @@ fn fit_kept(
     let gamma_interval = log_interval(gamma, sd_g, z);
     let f = active_force_from_gamma(gamma, length_um, bending_modulus_Jm);
     let eta = friction_from_time_scale(t0, length_um, bending_modulus_Jm);
-    let (overlays, residual, frame_rms_um) =
-        overlays(model, contours, &prepared, &x, &alignment, &prep)?;
     let mut alignment_out = alignment;
     alignment_out.translation_um = [
         alignment.translation_um[0] + offset[0],
