@@ -529,8 +529,9 @@ pub fn fit_event(
     // The first fit is refitted without these frames, so its bootstrap and library refits
     // would be thrown away: only its random draws are made, so that the refit's bootstrap
     // draws what it always drew. (One difference from running them: a first fit whose
-    // bootstrap or coarse refit would have failed no longer fails the event; neither
-    // minimisation can fail from a finite optimum, see `GlobalProblem::minimise`.)
+    // bootstrap or coarse refit would have failed no longer fails the event. Neither fails
+    // from a finite optimum: the simplex starts at a finite cost and keeps only finite
+    // improvements.)
     bootstrap_weights(first.prepared.len(), options, rng, &kept.event)?;
     let drop: Vec<u32> = bad.iter().map(|&k| first.frame_fits[k].frame).collect();
     let fewer = EventContours {
