@@ -130,16 +130,21 @@ impl BandedLu {
                 }
             }
             let pivot = self.a[self.index(k, k)];
+            let len = last_col - k;
+            let kj0 = self.index(k, k + 1).min(self.a.len());
             for i in k + 1..=last_row {
                 let ik = self.index(i, k);
                 let m = self.a[ik] / pivot;
                 self.multipliers[k * kl + (i - k - 1)] = m;
                 self.a[ik] = 0.0;
                 if m != 0.0 {
-                    for j in k + 1..=last_col {
-                        let kj = self.a[self.index(k, j)];
-                        let ij = self.index(i, j);
-                        self.a[ij] -= m * kj;
+                    // Row k's columns k+1..=last_col and row i's lie contiguous, row k's
+                    // before row i's: as slices the update has no bounds check per entry
+                    // and vectorises (each entry is still a[i][j] − m·a[k][j]).
+                    let ij0 = self.index(i, k + 1);
+                    let (head, tail) = self.a.split_at_mut(ij0);
+                    for (aij, akj) in tail[..len].iter_mut().zip(&head[kj0..kj0 + len]) {
+                        *aij -= m * akj;
                     }
                 }
             }
@@ -160,16 +165,20 @@ impl BandedLu {
             }
             let bk = b[k];
             if bk != 0.0 {
-                for i in k + 1..=(k + kl).min(n - 1) {
-                    b[i] -= self.multipliers[k * kl + (i - k - 1)] * bk;
+                let below = (k + kl).min(n - 1) - k;
+                let m = &self.multipliers[k * kl..k * kl + below];
+                for (bi, m) in b[k + 1..=k + below].iter_mut().zip(m) {
+                    *bi -= m * bk;
                 }
             }
         }
-        // Backward: U has kl + ku super-diagonals after pivoting.
+        // Backward: U has kl + ku super-diagonals after pivoting (summed in column order).
         for k in (0..n).rev() {
+            let above = (k + kl + ku).min(n - 1) - k;
+            let row = &self.a[self.index(k, k + 1).min(self.a.len())..];
             let mut s = b[k];
-            for j in k + 1..=(k + kl + ku).min(n - 1) {
-                s -= self.a[self.index(k, j)] * b[j];
+            for (a, x) in row[..above].iter().zip(&b[k + 1..=k + above]) {
+                s -= a * x;
             }
             b[k] = s / self.a[self.index(k, k)];
         }
