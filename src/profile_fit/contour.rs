@@ -130,6 +130,14 @@ impl PreparedFrame {
         }
     }
 
+    /// The stencil for `vertices` points: the cached one, or one made now.
+    pub(crate) fn stencil_of(&self, vertices: usize) -> std::borrow::Cow<'_, Stencil> {
+        match self.stencil_for(vertices) {
+            Some(s) => std::borrow::Cow::Borrowed(s),
+            None => std::borrow::Cow::Owned(stencil(&self.s, vertices)),
+        }
+    }
+
     /// The cached stencil if it was made for `vertices` points.
     pub(crate) fn stencil_for(&self, vertices: usize) -> Option<&Stencil> {
         let (count, stencil) = self

@@ -12,7 +12,6 @@
 //! x86-64 by the same source.
 
 use super::contour::PreparedFrame;
-use super::model::stencil;
 use super::procrustes::Moments;
 use super::sums::{ModelSums, point_sums};
 
@@ -56,14 +55,8 @@ impl NodeLanes {
         length: f64,
         mut each: impl FnMut(usize, &Moments),
     ) {
-        let made;
-        let stencil = match frame.stencil_for(self.vertices) {
-            Some(s) => s,
-            None => {
-                made = stencil(&frame.s, self.vertices);
-                &made
-            }
-        };
+        let stencil = frame.stencil_of(self.vertices);
+        let stencil = stencil.as_slice();
         let mut points = Moments::default();
         point_sums(frame, 1.0, &mut points);
         for (g, group) in self.groups.chunks_exact(self.vertices.max(1)).enumerate() {

@@ -7,7 +7,7 @@
 //! `Moments::add` makes it, so the moments have the same bits (`split_sums_are_moments_add`).
 
 use super::contour::PreparedFrame;
-use super::model::{sample_at, stencil};
+use super::model::sample_at;
 use super::procrustes::Moments;
 
 /// The contour terms of `Moments::add`, summed: [Σw·q_x, Σw·q_y, Σw·|q|², Σw·q_x p_x,
@@ -30,14 +30,8 @@ pub(crate) fn add_model_sums(
     weight: f64,
     sums: &mut ModelSums,
 ) {
-    let made;
-    let stencil = match frame.stencil_for(vertices.len()) {
-        Some(s) => s,
-        None => {
-            made = stencil(&frame.s, vertices.len());
-            &made
-        }
-    };
+    let stencil = frame.stencil_of(vertices.len());
+    let stencil = stencil.as_slice();
     #[cfg(target_arch = "x86_64")]
     add_model_sums_sse2(frame, stencil, vertices, length, weight, sums);
     #[cfg(not(target_arch = "x86_64"))]
@@ -127,6 +121,7 @@ fn add_model_sums_sse2(
 #[cfg(test)]
 mod tests {
     use super::super::contour::{MeasuredFrame, prepare_frame};
+    use super::super::model::stencil;
     use super::*;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
