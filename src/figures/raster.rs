@@ -227,91 +227,44 @@ pub fn render_frame(
     Ok(out)
 }
 
-/// The camera's grey level (before rounding) of one row: Poisson-like shot noise around the
-/// expected electrons λ = background·(1 + gradient·(u·cos + v·sin))·transmission. Compiled
-/// for AVX2 where the CPU has it: the square roots and divisions are four-lane vector
-/// instructions, which round exactly as the scalar ones (no FMA is enabled, and Rust never
-/// contracts), so the frame is the same byte for byte.
-fn camera_row(
-    out: &mut [f64],
-    us: &[f64],
-    transmission: &[f64],
-    z: &[f64],
-    v_sin: f64,
-    cos: f64,
-    cam: &Camera,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { camera_row_avx2(out, us, transmission, z, v_sin, cos, cam) };
-        return;
-    }
-    camera_row_body(out, us, transmission, z, v_sin, cos, cam);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn camera_row_avx2(
-    out: &mut [f64],
-    us: &[f64],
-    transmission: &[f64],
-    z: &[f64],
-    v_sin: f64,
-    cos: f64,
-    cam: &Camera,
-) {
-    camera_row_body(out, us, transmission, z, v_sin, cos, cam);
-}
-
-#[inline(always)]
-fn camera_row_body(
-    out: &mut [f64],
-    us: &[f64],
-    transmission: &[f64],
-    z: &[f64],
-    v_sin: f64,
-    cos: f64,
-    cam: &Camera,
-) {
-    let (bg, grad, per_level) = (
-        cam.background_electrons,
-        cam.background_gradient,
-        cam.electrons_per_level,
-    );
-    for (((o, &u), &t), &z) in out.iter_mut().zip(us).zip(transmission).zip(z) {
-        let lambda = bg * (1.0 + grad * (u * cos + v_sin)) * t;
-        let electrons = lambda + lambda.max(0.0).sqrt() * z;
-        *o = electrons / per_level;
+crate::libm4::avx2_or_baseline! {
+    /// The camera's grey level (before rounding) of one row: Poisson-like shot noise around
+    /// the expected electrons λ = background·(1 + gradient·(u·cos + v·sin))·transmission. The
+    /// square roots and divisions are four-lane vector instructions where the CPU has AVX2,
+    /// the same bits (`libm4::avx2_or_baseline`).
+    fn camera_row(
+        out: &mut [f64],
+        us: &[f64],
+        transmission: &[f64],
+        z: &[f64],
+        v_sin: f64,
+        cos: f64,
+        cam: &Camera,
+    ) {
+        let (bg, grad, per_level) = (
+            cam.background_electrons,
+            cam.background_gradient,
+            cam.electrons_per_level,
+        );
+        for (((o, &u), &t), &z) in out.iter_mut().zip(us).zip(transmission).zip(z) {
+            let lambda = bg * (1.0 + grad * (u * cos + v_sin)) * t;
+            let electrons = lambda + lambda.max(0.0).sqrt() * z;
+            *o = electrons / per_level;
+        }
     }
 }
 
-/// `d2[k] = min(d2[k], |(xs[k], y) − segment ab|²)` along one row of pixels: the inner loop
-/// of [`render_frame`], a third of a frame's time. Compiled for AVX2 where the CPU has it: four
-/// pixels are one vector, and vector subtractions, products, divisions, minima and maxima
-/// round exactly as the scalar ones (no FMA is enabled, and Rust never contracts), so the
-/// frame is the same byte for byte (`the_vector_row_is_the_scalar_row` checks it).
-fn nearest_in_row(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { nearest_in_row_avx2(d2, xs, y, a, b) };
-        return;
-    }
-    nearest_in_row_body(d2, xs, y, a, b);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn nearest_in_row_avx2(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
-    nearest_in_row_body(d2, xs, y, a, b);
-}
-
-#[inline(always)]
-fn nearest_in_row_body(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
-    for (cell, &x) in d2.iter_mut().zip(xs) {
-        let d = segment_distance2([x, y], a, b);
-        *cell = if d < *cell { d } else { *cell };
+crate::libm4::avx2_or_baseline! {
+    /// `d2[k] = min(d2[k], |(xs[k], y) − segment ab|²)` along one row of pixels: the inner
+    /// loop of [`render_frame`], a third of a frame's time. Four pixels are one vector where
+    /// the CPU has AVX2, and vector subtractions, products, divisions, minima and maxima round
+    /// exactly as the scalar ones, so the frame is the same byte for byte
+    /// (`the_vector_row_is_the_scalar_row` checks it against `segment_distance2`).
+    fn nearest_in_row(d2: &mut [f64], xs: &[f64], y: f64, a: [f64; 2], b: [f64; 2]) {
+        for (cell, &x) in d2.iter_mut().zip(xs) {
+            let d = segment_distance2([x, y], a, b);
+            *cell = if d < *cell { d } else { *cell };
+        }
     }
 }
 
@@ -390,7 +343,10 @@ mod tests {
                 .collect();
             let (mut fast, mut slow) = (start.clone(), start);
             nearest_in_row(&mut fast, &xs, y, a, b);
-            nearest_in_row_body(&mut slow, &xs, y, a, b);
+            for (cell, &x) in slow.iter_mut().zip(&xs) {
+                let d = segment_distance2([x, y], a, b);
+                *cell = if d < *cell { d } else { *cell };
+            }
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&fast), bits(&slow));
         }

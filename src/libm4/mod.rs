@@ -11,6 +11,34 @@
 pub mod atan2;
 pub mod sincos;
 
+/// `fn name(args) -> ret { body }`, with the body compiled twice: for AVX2, run when the CPU
+/// has it (checked at run time; the check is one cached load), and for baseline x86-64. For
+/// loops the compiler vectorises into four-lane AVX2 instructions when allowed to: without
+/// FMA enabled (and Rust never contracts) each lane rounds as the scalar code does, so both
+/// versions give the same bits. Arguments are plain `name: Type` pairs.
+macro_rules! avx2_or_baseline {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$meta])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            fn body($($arg: $ty),*) $(-> $ret)? $body
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn avx2($($arg: $ty),*) $(-> $ret)? {
+                    body($($arg),*)
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2 (checked just above).
+                    return unsafe { avx2($($arg),*) };
+                }
+            }
+            body($($arg),*)
+        }
+    };
+}
+pub(crate) use avx2_or_baseline;
+
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::{__m256d, _mm256_set1_pd};
 

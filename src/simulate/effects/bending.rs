@@ -57,36 +57,19 @@ fn angle_gradient(b: Vec2) -> Vec2 {
     }
 }
 
-/// [`angle_gradient`] of every bond b_k = x_{k+1} − x_k, in AVX2 lanes where the CPU has
-/// them: two divisions per bond, every step, in four-lane vectors that round exactly as the
-/// scalar ones (no FMA is enabled, and Rust never contracts), the same bits
-/// (`vector_gradients_are_angle_gradient`).
-fn bond_angle_gradients(positions: &[Vec2], out: &mut [Vec2]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { bond_angle_gradients_avx2(positions, out) };
-        return;
-    }
-    bond_angle_gradients_body(positions, out);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn bond_angle_gradients_avx2(positions: &[Vec2], out: &mut [Vec2]) {
-    bond_angle_gradients_body(positions, out);
-}
-
-/// `angle_gradient` without a branch, so that it vectorises.
-#[inline(always)]
-fn bond_angle_gradients_body(positions: &[Vec2], out: &mut [Vec2]) {
-    for (g, w) in out.iter_mut().zip(positions.windows(2)) {
-        let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
-        let n2 = bx * bx + by * by;
-        let (gx, gy) = (-by / n2, bx / n2);
-        let keep = n2 != 0.0;
-        g.x = if keep { gx } else { 0.0 };
-        g.y = if keep { gy } else { 0.0 };
+crate::libm4::avx2_or_baseline! {
+    /// `angle_gradient` of every bond b_k = x_{k+1} − x_k, without a branch so that it
+    /// vectorises: two divisions per bond, every step, four lanes at a time where the CPU has
+    /// AVX2, the same bits (`vector_gradients_are_angle_gradient`).
+    fn bond_angle_gradients(positions: &[Vec2], out: &mut [Vec2]) {
+        for (g, w) in out.iter_mut().zip(positions.windows(2)) {
+            let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
+            let n2 = bx * bx + by * by;
+            let (gx, gy) = (-by / n2, bx / n2);
+            let keep = n2 != 0.0;
+            g.x = if keep { gx } else { 0.0 };
+            g.y = if keep { gy } else { 0.0 };
+        }
     }
 }
 

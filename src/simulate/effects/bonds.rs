@@ -26,27 +26,19 @@ impl Bonds {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn bond_pulls_avx2(positions: &[Vec2], k: f64, rest: f64, pull: &mut [Vec2], length: &mut [f64]) {
-    bond_pulls(positions, k, rest, pull, length);
-}
-
-/// Per bond b = x_{k+1} − x_k with r = |b| (as nalgebra's `norm` makes it), the pull
-/// b·(k_bond (r − rest)/r) on bead k: tension > 0 pulls the pair together. Without a branch,
-/// so that it vectorises; where r = 0 (coincident beads, no direction) the caller adds nothing.
-#[inline(always)]
-fn bond_pulls(positions: &[Vec2], k: f64, rest: f64, pull: &mut [Vec2], length: &mut [f64]) {
-    for ((f, r), w) in pull
-        .iter_mut()
-        .zip(length.iter_mut())
-        .zip(positions.windows(2))
-    {
-        let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
-        *r = (bx * bx + by * by).sqrt();
-        let c = k * (*r - rest) / *r;
-        f.x = bx * c;
-        f.y = by * c;
+crate::libm4::avx2_or_baseline! {
+    /// Per bond b = x_{k+1} − x_k with r = |b| (as nalgebra's `norm` makes it), the pull
+    /// b·(k_bond (r − rest)/r) on bead k: tension > 0 pulls the pair together. Without a
+    /// branch, so that it vectorises; where r = 0 (coincident beads, no direction) the caller
+    /// adds nothing.
+    fn bond_pulls(positions: &[Vec2], k: f64, rest: f64, pull: &mut [Vec2], length: &mut [f64]) {
+        for ((f, r), w) in pull.iter_mut().zip(length.iter_mut()).zip(positions.windows(2)) {
+            let (bx, by) = (w[1].x - w[0].x, w[1].y - w[0].y);
+            *r = (bx * bx + by * by).sqrt();
+            let c = k * (*r - rest) / *r;
+            f.x = bx * c;
+            f.y = by * c;
+        }
     }
 }
 
@@ -62,14 +54,6 @@ impl Effect for Bonds {
         self.pull.resize(bonds, Vec2::zeros());
         self.length.resize(bonds, 0.0);
         let (k, rest) = (self.k_bond, self.rest_length);
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            unsafe { bond_pulls_avx2(positions, k, rest, &mut self.pull, &mut self.length) };
-        } else {
-            bond_pulls(positions, k, rest, &mut self.pull, &mut self.length);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
         bond_pulls(positions, k, rest, &mut self.pull, &mut self.length);
         for (i, (f, &r)) in self.pull.iter().zip(&self.length).enumerate() {
             if r != 0.0 {

@@ -3,47 +3,35 @@
 use crate::simulate::Vec2;
 
 /// Unit bond vectors pointing towards the head: `u[k] = (x_k − x_{k+1})/|x_k − x_{k+1}|`.
-/// Compiled for AVX2 where the CPU has it: a square root and two divisions per bond, every
-/// step of every bead-chain run, were a tenth of the explicit runs' time one at a time; in
-/// four-lane vectors they round exactly as the scalar ones (no FMA is enabled, and Rust never
-/// contracts), so the bonds are the same bit for bit (`vector_bonds_are_the_scalar_bonds`).
+/// A square root and two divisions per bond, every step of every bead-chain run, were a tenth
+/// of the explicit runs' time one at a time; they go four lanes at a time where the CPU has
+/// AVX2 (`libm4::avx2_or_baseline`; `vector_bonds_are_the_scalar_bonds` checks the bits).
 pub fn unit_bonds(positions: &[Vec2], out: &mut Vec<Vec2>) {
     out.clear();
     out.resize(positions.len().saturating_sub(1), Vec2::zeros());
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { unit_bonds_avx2(positions, out) };
-        return;
-    }
-    unit_bonds_body(positions, out);
+    unit_bonds_into(positions, out);
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn unit_bonds_avx2(positions: &[Vec2], out: &mut [Vec2]) {
-    unit_bonds_body(positions, out);
-}
-
-/// `b / |b|` for b = x_k − x_{k+1}, as nalgebra's `norm` and `/` make it (√(b_x² + b_y²),
-/// then each component divided), written without a branch so that it vectorises.
-#[inline(always)]
-fn unit_bonds_body(positions: &[Vec2], out: &mut [Vec2]) {
-    for (o, w) in out.iter_mut().zip(positions.windows(2)) {
-        let (bx, by) = (w[0].x - w[1].x, w[0].y - w[1].y);
-        let n = (bx * bx + by * by).sqrt();
-        let (ux, uy) = (bx / n, by / n);
-        // Coincident beads have no direction; zero keeps the state finite.
-        let keep = n > 0.0;
-        o.x = if keep { ux } else { 0.0 };
-        o.y = if keep { uy } else { 0.0 };
+crate::libm4::avx2_or_baseline! {
+    /// `b / |b|` for b = x_k − x_{k+1}, as nalgebra's `norm` and `/` make it (√(b_x² + b_y²),
+    /// then each component divided), written without a branch so that it vectorises.
+    fn unit_bonds_into(positions: &[Vec2], out: &mut [Vec2]) {
+        for (o, w) in out.iter_mut().zip(positions.windows(2)) {
+            let (bx, by) = (w[0].x - w[1].x, w[0].y - w[1].y);
+            let n = (bx * bx + by * by).sqrt();
+            let (ux, uy) = (bx / n, by / n);
+            // Coincident beads have no direction; zero keeps the state finite.
+            let keep = n > 0.0;
+            o.x = if keep { ux } else { 0.0 };
+            o.y = if keep { uy } else { 0.0 };
+        }
     }
 }
 
 /// Local tangent of each bead: the normalized mean of its two bond directions (end beads their
 /// one bond), pointing towards the head (figure S6 caption). A fully folded pair of bonds has
 /// no mean direction; then the bond towards the head is used. In AVX2 lanes where the CPU has
-/// them, the same bits (see [`unit_bonds`]).
+/// them, the same bits (as [`unit_bonds`]).
 pub fn tangents(unit_bonds: &[Vec2], out: &mut [Vec2]) {
     let m = unit_bonds.len();
     if m == 0 {
@@ -51,31 +39,20 @@ pub fn tangents(unit_bonds: &[Vec2], out: &mut [Vec2]) {
     }
     out[0] = unit_bonds[0];
     out[m] = unit_bonds[m - 1];
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { inner_tangents_avx2(unit_bonds, &mut out[1..m]) };
-        return;
-    }
     inner_tangents(unit_bonds, &mut out[1..m]);
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn inner_tangents_avx2(unit_bonds: &[Vec2], out: &mut [Vec2]) {
-    inner_tangents(unit_bonds, out);
-}
-
-/// Beads 1 … m − 1: s = u_{i−1} + u_i, then s/|s| as nalgebra's `norm` and `/` make it.
-#[inline(always)]
-fn inner_tangents(unit_bonds: &[Vec2], out: &mut [Vec2]) {
-    for (o, u) in out.iter_mut().zip(unit_bonds.windows(2)) {
-        let (sx, sy) = (u[0].x + u[1].x, u[0].y + u[1].y);
-        let n = (sx * sx + sy * sy).sqrt();
-        let keep = n > 1.0e-12;
-        let (tx, ty) = (sx / n, sy / n);
-        o.x = if keep { tx } else { u[0].x };
-        o.y = if keep { ty } else { u[0].y };
+crate::libm4::avx2_or_baseline! {
+    /// Beads 1 … m − 1: s = u_{i−1} + u_i, then s/|s| as nalgebra's `norm` and `/` make it.
+    fn inner_tangents(unit_bonds: &[Vec2], out: &mut [Vec2]) {
+        for (o, u) in out.iter_mut().zip(unit_bonds.windows(2)) {
+            let (sx, sy) = (u[0].x + u[1].x, u[0].y + u[1].y);
+            let n = (sx * sx + sy * sy).sqrt();
+            let keep = n > 1.0e-12;
+            let (tx, ty) = (sx / n, sy / n);
+            o.x = if keep { tx } else { u[0].x };
+            o.y = if keep { ty } else { u[0].y };
+        }
     }
 }
 

@@ -90,38 +90,33 @@ impl VTrap {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn add_trap_forces_avx2(trap: &VTrap, positions: &[Vec2], forces: &mut [Vec2]) {
-    add_trap_forces(trap, positions, forces);
-}
-
-/// `forces[i] += force_on(x_i)` with the same operations (nalgebra's `dot`, `norm_squared`
-/// and `max` written out, the WCA cutoff as a select instead of a branch), so that four beads
-/// go in one vector: a bead's trap force was a sixth of an explicit bead-chain step one at a
-/// time. The vector instructions round each lane as the scalar ones (no FMA is enabled, and
-/// Rust never contracts).
-#[inline(always)]
-fn add_trap_forces(trap: &VTrap, positions: &[Vec2], forces: &mut [Vec2]) {
-    let (apex, wca) = (trap.apex, trap.wca);
-    let (cutoff2, sigma2) = (wca.cutoff2(), wca.sigma * wca.sigma);
-    let scale = 24.0 * wca.epsilon;
-    for (f, x) in forces.iter_mut().zip(positions) {
-        let (mut fx, mut fy) = (0.0, 0.0);
-        for wall in &trap.walls {
-            let (rx, ry) = (x.x - apex.x, x.y - apex.y);
-            let s = (rx * wall.x + ry * wall.y).max(0.0);
-            let (dx, dy) = (rx - wall.x * s, ry - wall.y * s);
-            let r2 = dx * dx + dy * dy;
-            let s2 = sigma2 / r2;
-            let s6 = s2 * s2 * s2;
-            let phi = scale * (2.0 * s6 * s6 - s6) / r2;
-            let phi = if r2 >= cutoff2 { 0.0 } else { phi };
-            fx += dx * phi;
-            fy += dy * phi;
+crate::libm4::avx2_or_baseline! {
+    /// `forces[i] += force_on(x_i)` with the same operations (nalgebra's `dot`, `norm_squared`
+    /// and `max` written out, the WCA cutoff as a select instead of a branch), so that four beads
+    /// go in one vector: a bead's trap force was a sixth of an explicit bead-chain step one at a
+    /// time. The vector instructions round each lane as the scalar ones (no FMA is enabled, and
+    /// Rust never contracts).
+    fn add_trap_forces(trap: &VTrap, positions: &[Vec2], forces: &mut [Vec2]) {
+        let (apex, wca) = (trap.apex, trap.wca);
+        let (cutoff2, sigma2) = (wca.cutoff2(), wca.sigma * wca.sigma);
+        let scale = 24.0 * wca.epsilon;
+        for (f, x) in forces.iter_mut().zip(positions) {
+            let (mut fx, mut fy) = (0.0, 0.0);
+            for wall in &trap.walls {
+                let (rx, ry) = (x.x - apex.x, x.y - apex.y);
+                let s = (rx * wall.x + ry * wall.y).max(0.0);
+                let (dx, dy) = (rx - wall.x * s, ry - wall.y * s);
+                let r2 = dx * dx + dy * dy;
+                let s2 = sigma2 / r2;
+                let s6 = s2 * s2 * s2;
+                let phi = scale * (2.0 * s6 * s6 - s6) / r2;
+                let phi = if r2 >= cutoff2 { 0.0 } else { phi };
+                fx += dx * phi;
+                fy += dy * phi;
+            }
+            f.x += fx;
+            f.y += fy;
         }
-        f.x += fx;
-        f.y += fy;
     }
 }
 
@@ -133,12 +128,6 @@ impl Effect for VTrap {
     /// [`force_on`](VTrap::force_on) for every bead, in AVX2 lanes where the CPU has them
     /// (`vector_forces_are_force_on` checks the bits).
     fn add_forces(&mut self, positions: &[Vec2], forces: &mut [Vec2]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            unsafe { add_trap_forces_avx2(self, positions, forces) };
-            return;
-        }
         add_trap_forces(self, positions, forces);
     }
 
