@@ -201,11 +201,17 @@ impl Ord for Node {
     }
 }
 
-/// Geodesic distances inside `inside` from `start` (8-neighbours, weights 1 and √2), and the
-/// predecessor of each reached pixel.
-fn geodesic(inside: &[bool], w: usize, h: usize, start: usize) -> (Vec<f64>, Vec<usize>) {
+/// Geodesic distances inside `inside` from `start` (8-neighbours, weights 1 and √2), the
+/// predecessor of each reached pixel, and the reached pixels (those of finite distance).
+fn geodesic(
+    inside: &[bool],
+    w: usize,
+    h: usize,
+    start: usize,
+) -> (Vec<f64>, Vec<usize>, Vec<usize>) {
     let mut dist = vec![f64::INFINITY; inside.len()];
     let mut prev = vec![usize::MAX; inside.len()];
+    let mut reached = Vec::new();
     let mut heap = BinaryHeap::new();
     dist[start] = 0.0;
     heap.push(Node(0.0, start));
@@ -213,6 +219,7 @@ fn geodesic(inside: &[bool], w: usize, h: usize, start: usize) -> (Vec<f64>, Vec
         if d > dist[k] {
             continue;
         }
+        reached.push(k);
         let (i, j) = ((k % w) as isize, (k / w) as isize);
         for (di, dj) in [
             (-1, -1),
@@ -244,7 +251,7 @@ fn geodesic(inside: &[bool], w: usize, h: usize, start: usize) -> (Vec<f64>, Vec
             }
         }
     }
-    (dist, prev)
+    (dist, prev, reached)
 }
 
 /// Points every `spacing` along a polyline, both ends included.
@@ -379,18 +386,21 @@ pub fn extract_midline(
         .iter()
         .position(|&b| b)
         .ok_or(MidlineError::NoFilament)?;
-    let far = |dist: &[f64]| {
-        dist.iter()
-            .enumerate()
-            .filter(|(_, d)| d.is_finite())
+    // The farthest reached pixel, the smallest index among equals: (distance, −index) is a
+    // total order, so its maximum over the reached pixels (every finite distance) is the
+    // maximum over all pixels, without a pass over the image.
+    let far = |dist: &[f64], reached: &[usize]| {
+        reached
+            .iter()
+            .map(|&k| (k, &dist[k]))
             .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
             .map(|(k, _)| k)
             .unwrap_or(any)
     };
-    let (d0, _) = geodesic(&inside, w, h, any);
-    let a = far(&d0);
-    let (d1, prev) = geodesic(&inside, w, h, a);
-    let b = far(&d1);
+    let (d0, _, reached) = geodesic(&inside, w, h, any);
+    let a = far(&d0, &reached);
+    let (d1, prev, reached) = geodesic(&inside, w, h, a);
+    let b = far(&d1, &reached);
     let mut path = vec![b];
     while let Some(&k) = path.last() {
         if k == a || prev[k] == usize::MAX {
