@@ -168,16 +168,15 @@ fn illumination(pixels: &[u8], w: usize) -> [f64; 3] {
 
 fn darkness(pixels: &[u8], w: usize, h: usize, smoothing_px: f64) -> Darkness {
     let plane = illumination(pixels, w);
-    let raw: Vec<f32> = pixels
+    let mut raw = vec![0.0f32; pixels.len()];
+    let columns: Vec<f64> = (0..w).map(|i| i as f64).collect();
+    for (j, (row, out)) in pixels
         .chunks(w.max(1))
+        .zip(raw.chunks_mut(w.max(1)))
         .enumerate()
-        .flat_map(|(j, row)| {
-            row.iter().enumerate().map(move |(i, &v)| {
-                let i0 = plane[0] + plane[1] * i as f64 + plane[2] * j as f64;
-                (1.0 - f64::from(v) / i0.max(1.0)) as f32
-            })
-        })
-        .collect();
+    {
+        flat_field_row(out, row, &columns, plane, j as f64);
+    }
     // imageproc's `gaussian_blur_f32`, bit for bit (`blur`)
     let d = if smoothing_px > 0.0 {
         super::blur::gaussian_blur(&raw, w, h, smoothing_px as f32)
@@ -185,6 +184,17 @@ fn darkness(pixels: &[u8], w: usize, h: usize, smoothing_px: f64) -> Darkness {
         raw
     };
     Darkness { w, h, d }
+}
+
+crate::libm4::avx2_or_baseline! {
+    /// One row of darkness 1 − v/I₀ against the illumination plane I₀ = a + b·i + c·j (at
+    /// least 1): a division per pixel, four at a time where the CPU has AVX2, the same bits.
+    fn flat_field_row(out: &mut [f32], row: &[u8], columns: &[f64], plane: [f64; 3], j: f64) {
+        for ((o, &v), &i) in out.iter_mut().zip(row).zip(columns) {
+            let i0 = plane[0] + plane[1] * i + plane[2] * j;
+            *o = (1.0 - f64::from(v) / i0.max(1.0)) as f32;
+        }
+    }
 }
 
 #[derive(PartialEq)]
