@@ -697,28 +697,16 @@ fn finish(
 ) -> Result<EventFit, ProfileFitError> {
     let ev = contours.event.as_str();
     let gc = critical_gamma()?;
-    let Optimum {
-        prepared,
-        frame_fits,
-        mirrored,
-        n_outliers,
-        partial,
-        offset,
-        x,
-        alignment,
-        overlays,
-        residual,
-        frame_rms_um,
-    } = at;
+    let x = at.x;
     let problem = GlobalProblem {
         model,
-        frames: &prepared,
+        frames: &at.prepared,
         length_um,
-        mirrored,
+        mirrored: at.mirrored,
     };
     let reps = bootstrap(&problem, &x, options, rng, ev)?;
 
-    let n = prepared.len();
+    let n = at.prepared.len();
     let ln_gamma = x[0];
     let gamma = ln_gamma.exp();
     let tau90 = x[1].exp();
@@ -737,19 +725,19 @@ fn finish(
     let gamma_interval = log_interval(gamma, sd_g, z);
     let f = active_force_from_gamma(gamma, length_um, bending_modulus_Jm);
     let eta = friction_from_time_scale(t0, length_um, bending_modulus_Jm);
-    let mut alignment_out = alignment;
+    let mut alignment_out = at.alignment;
     alignment_out.translation_um = [
-        alignment.translation_um[0] + offset[0],
-        alignment.translation_um[1] + offset[1],
+        at.alignment.translation_um[0] + at.offset[0],
+        at.alignment.translation_um[1] + at.offset[1],
     ];
-    alignment_out.residual = residual;
+    alignment_out.residual = at.residual;
     Ok(EventFit {
         event: ev.to_string(),
         length_um,
         bending_modulus_Jm,
         n_frames: n,
-        n_points: prepared.iter().map(|p| p.points.len()).sum(),
-        n_outliers,
+        n_points: at.prepared.iter().map(|p| p.points.len()).sum(),
+        n_outliers: at.n_outliers,
         gamma,
         gamma_interval,
         critical_length_um: lc,
@@ -770,15 +758,15 @@ fn finish(
         ln_gamma_library_error: lib_g,
         ln_t0_library_error: lib_t,
         alignment: alignment_out,
-        residual_um2: residual,
-        rms_distance_um: (residual / n as f64).sqrt(),
+        residual_um2: at.residual,
+        rms_distance_um: (at.residual / n as f64).sqrt(),
         bootstrap_replicates: reps.len(),
         at_library_edge: ln_gamma <= lo + edge_tol || ln_gamma >= hi - edge_tol,
-        frames: frame_fits,
-        overlays,
-        frame_rms_um,
+        frames: at.frame_fits,
+        overlays: at.overlays,
+        frame_rms_um: at.frame_rms_um,
         trimming: Trimming {
-            partial,
+            partial: at.partial,
             ..Trimming::default()
         },
     })
