@@ -13,7 +13,7 @@
 
 use super::contour::PreparedFrame;
 use super::procrustes::Moments;
-use super::sums::{ModelSums, point_sums};
+use super::sums::{ModelSums, add_model_sums_scalar, point_sums};
 
 /// Contours of the library snapshots, four per group: group g, vertex v holds the x and the y
 /// of snapshots 4g … 4g + 3 (the last group padded with copies of the last snapshot).
@@ -82,9 +82,9 @@ fn group_sums(
     group_sums_body(group, frame, stencil, length)
 }
 
-/// [`group_sums_body`] in AVX2 vectors, written out: left to itself the compiler mixed the
-/// lanes across registers and the stack and gained little. Each vector operation is the
-/// scalar one in four lanes (IEEE rounding per lane), in the same order.
+/// The lanes' contour sums in AVX2 vectors, written out: left to itself the compiler mixed
+/// the lanes across registers and the stack and gained little. Each vector operation is the
+/// scalar definition's in four lanes (IEEE rounding per lane), in the same order.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn group_sums_avx2(
@@ -132,37 +132,20 @@ fn group_sums_avx2(
     std::array::from_fn(|l| std::array::from_fn(|i| lanes[i][l]))
 }
 
-/// Per lane, `Moments::add`'s contour terms with q = `model::sample_at` of that lane's
-/// contour: the same expressions, lane by lane.
-#[inline(always)]
+/// Without AVX2: each lane's contour taken out of the group and summed by the scalar
+/// definition (`sums::add_model_sums_scalar`), so the formula is written once.
 fn group_sums_body(
     group: &[[[f64; 4]; 2]],
     frame: &PreparedFrame,
     stencil: &[(usize, usize, f64)],
     length: f64,
 ) -> [ModelSums; 4] {
-    let mut qx_sum = [0.0; 4];
-    let mut qy_sum = [0.0; 4];
-    let mut qq = [0.0; 4];
-    let mut xx = [0.0; 4];
-    let mut yy = [0.0; 4];
-    let mut xy = [0.0; 4];
-    let mut yx = [0.0; 4];
-    for ((p, &(k, kb, r)), &w) in frame.points.iter().zip(stencil).zip(&frame.w) {
-        let (a, b) = (group[k], group[kb]);
-        for l in 0..4 {
-            let qx = length * (a[0][l] + r * (b[0][l] - a[0][l]));
-            let qy = length * (a[1][l] + r * (b[1][l] - a[1][l]));
-            qx_sum[l] += w * qx;
-            qy_sum[l] += w * qy;
-            qq[l] += w * (qx * qx + qy * qy);
-            xx[l] += w * qx * p[0];
-            yy[l] += w * qy * p[1];
-            xy[l] += w * qx * p[1];
-            yx[l] += w * qy * p[0];
-        }
-    }
-    std::array::from_fn(|l| [qx_sum[l], qy_sum[l], qq[l], xx[l], yy[l], xy[l], yx[l]])
+    std::array::from_fn(|l| {
+        let contour: Vec<[f64; 2]> = group.iter().map(|v| [v[0][l], v[1][l]]).collect();
+        let mut sums = ModelSums::default();
+        add_model_sums_scalar(frame, stencil, &contour, length, 1.0, &mut sums);
+        sums
+    })
 }
 
 #[cfg(test)]
@@ -216,6 +199,16 @@ mod tests {
                 seen += 1;
             });
             assert_eq!(seen, nodes);
+            // the path without AVX2 gives the same bits as the one this CPU took
+            let stencil = frame.stencil_of(vertices);
+            for group in lanes.groups.chunks_exact(vertices) {
+                let fallback = group_sums_body(group, &frame, &stencil, 123.4);
+                let taken = group_sums(group, &frame, &stencil, 123.4);
+                assert_eq!(
+                    fallback.map(|s| s.map(f64::to_bits)),
+                    taken.map(|s| s.map(f64::to_bits))
+                );
+            }
         }
     }
 }

@@ -39,8 +39,7 @@ pub(crate) fn add_model_sums(
 }
 
 /// The definition: `Moments::add`'s contour terms, point by point.
-#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
-fn add_model_sums_scalar(
+pub(crate) fn add_model_sums_scalar(
     frame: &PreparedFrame,
     stencil: &[(usize, usize, f64)],
     vertices: &[[f64; 2]],
