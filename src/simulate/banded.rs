@@ -32,6 +32,8 @@ pub struct BandedLu {
     /// Row exchanged with row `k` at step `k`.
     pivots: Vec<usize>,
     factored: bool,
+    /// Whether the interior columns take [`chain_band`]'s fixed windows (the chain's band).
+    chain_windows: bool,
 }
 
 /// The matrix has an exactly zero pivot column: no unique solution.
@@ -53,6 +55,7 @@ impl BandedLu {
             multipliers: vec![0.0; n * kl],
             pivots: vec![0; n],
             factored: false,
+            chain_windows: (kl, ku) == (chain_band::KL, chain_band::KU),
         }
     }
 
@@ -107,6 +110,13 @@ impl BandedLu {
     pub fn factor(&mut self) -> Result<(), Singular> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         for k in 0..n {
+            if self.chain_windows
+                && let Some(done) =
+                    chain_band::eliminate(&mut self.a, &mut self.multipliers, &mut self.pivots, k)
+            {
+                done?;
+                continue;
+            }
             let last_row = (k + kl).min(n - 1);
             let last_col = (k + kl + ku).min(n - 1);
             // Pivot: the largest |A[i][k]| among rows k..=k+kl.
@@ -158,7 +168,11 @@ impl BandedLu {
         debug_assert!(self.factored && b.len() == self.n);
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         // Forward: apply the interchanges and L⁻¹ in elimination order.
+        let chain = self.chain_windows;
         for k in 0..n {
+            if chain && chain_band::forward(&self.multipliers, &self.pivots, b, k) {
+                continue;
+            }
             let p = self.pivots[k];
             if p != k {
                 b.swap(k, p);
@@ -174,6 +188,9 @@ impl BandedLu {
         }
         // Backward: U has kl + ku super-diagonals after pivoting (summed in column order).
         for k in (0..n).rev() {
+            if chain && chain_band::backward(&self.a, b, k) {
+                continue;
+            }
             let above = (k + kl + ku).min(n - 1) - k;
             let row = &self.a[self.index(k, k + 1).min(self.a.len())..];
             let mut s = b[k];
@@ -182,6 +199,128 @@ impl BandedLu {
             }
             b[k] = s / self.a[self.index(k, k)];
         }
+    }
+}
+
+/// The bead chain's band (`kl = ku = 5`) at the columns whose band is whole (not cut by the
+/// matrix's last row or column): the same operations as the general loops of
+/// [`BandedLu::factor`] and [`BandedLu::solve`], in the same order, on fixed-size windows, so
+/// that every index is a constant and the compiler unrolls and vectorises them without bounds
+/// checks. The general loops were the implicit bead-chain steps' largest cost (issue 16: half
+/// of `bead_chain_sweep`); `the_chain_band_is_the_general_band` holds the two to the same bits.
+mod chain_band {
+    use super::Singular;
+
+    pub const KL: usize = 5;
+    pub const KU: usize = 5;
+    /// Stored columns per row, `2kl + ku + 1`.
+    const WIDTH: usize = 2 * KL + KU + 1;
+    /// Rows an elimination step touches: the pivot row and the `kl` below it.
+    const ROWS: usize = KL + 1;
+    /// Columns of the pivot row an elimination step reads (`k ..= k + kl + ku`).
+    const SPAN: usize = KL + KU + 1;
+
+    /// Row `r` of the window starting at row `k`, column `k + c`: the storage offset
+    /// `r·WIDTH + (k + c) + KL − (k + r)`.
+    #[inline(always)]
+    const fn at(r: usize, c: usize) -> usize {
+        r * WIDTH + c + KL - r
+    }
+
+    /// Elimination step `k` of `BandedLu::factor`, or `None` where the band is cut (the caller
+    /// runs its general loop there).
+    #[inline]
+    pub fn eliminate(
+        a: &mut [f64],
+        multipliers: &mut [f64],
+        pivots: &mut [usize],
+        k: usize,
+    ) -> Option<Result<(), Singular>> {
+        let n = pivots.len();
+        if k + KL + KU >= n {
+            return None;
+        }
+        let w: &mut [f64; ROWS * WIDTH] =
+            a.get_mut(k * WIDTH..(k + ROWS) * WIDTH)?.try_into().ok()?;
+        let m_out: &mut [f64; KL] = multipliers.get_mut(k * KL..(k + 1) * KL)?.try_into().ok()?;
+        let mut p = 0;
+        let mut best = w[at(0, 0)].abs();
+        for r in 1..ROWS {
+            let v = w[at(r, 0)].abs();
+            if v > best {
+                best = v;
+                p = r;
+            }
+        }
+        pivots[k] = k + p;
+        if best == 0.0 {
+            return Some(Err(Singular { column: k }));
+        }
+        if p != 0 {
+            for c in 0..SPAN {
+                w.swap(at(0, c), at(p, c));
+            }
+        }
+        let pivot = w[at(0, 0)];
+        let mut head = [0.0; SPAN - 1];
+        head.copy_from_slice(&w[at(0, 1)..at(0, SPAN)]);
+        for r in 1..ROWS {
+            let m = w[at(r, 0)] / pivot;
+            m_out[r - 1] = m;
+            w[at(r, 0)] = 0.0;
+            if m != 0.0 {
+                for (c, akj) in head.iter().enumerate() {
+                    w[at(r, c + 1)] -= m * akj;
+                }
+            }
+        }
+        Some(Ok(()))
+    }
+
+    /// Step `k` of the forward substitution; false where the band is cut.
+    #[inline]
+    pub fn forward(multipliers: &[f64], pivots: &[usize], b: &mut [f64], k: usize) -> bool {
+        let n = b.len();
+        if k + KL >= n {
+            return false;
+        }
+        let (Some(&p), Some(m)) = (pivots.get(k), multipliers.get(k * KL..(k + 1) * KL)) else {
+            return false;
+        };
+        if p != k {
+            b.swap(k, p);
+        }
+        let Some(window) = b.get_mut(k..=k + KL) else {
+            return false;
+        };
+        let bk = window[0];
+        if bk != 0.0 {
+            for (bi, m) in window[1..].iter_mut().zip(m) {
+                *bi -= m * bk;
+            }
+        }
+        true
+    }
+
+    /// Step `k` of the backward substitution; false where the band is cut.
+    #[inline]
+    pub fn backward(a: &[f64], b: &mut [f64], k: usize) -> bool {
+        let n = b.len();
+        if k + KL + KU >= n {
+            return false;
+        }
+        let (Some(row), Some(x)) = (a.get(k * WIDTH..(k + 1) * WIDTH), b.get(k..k + SPAN)) else {
+            return false;
+        };
+        let (Ok(row), Ok(x)) = (<&[f64; WIDTH]>::try_from(row), <&[f64; SPAN]>::try_from(x)) else {
+            return false;
+        };
+        let mut s = x[0];
+        for c in 1..SPAN {
+            s -= row[at(0, c)] * x[c];
+        }
+        b[k] = s / row[at(0, 0)];
+        true
     }
 }
 
@@ -309,6 +448,72 @@ mod tests {
             let r = &dense * DVector::from_vec(x) - DVector::from_vec(b);
             assert!(r.amax() < 1e-10, "residual {}", r.amax());
         }
+    }
+
+    /// The fixed windows of the chain's band are the general loops bit for bit: the factors,
+    /// multipliers, pivots and solutions, on matrices small enough that no column has a whole
+    /// band (n = 11) up to the 201-bead chain's (n = 402), with zero entries (so some
+    /// multipliers are zero and skipped, some right-hand sides zero), pivoting everywhere
+    /// (entries of either sign, no dominant diagonal) and a singular one.
+    #[test]
+    fn the_chain_band_is_the_general_band() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for (n, seed) in [
+            (1, 1),
+            (10, 2),
+            (11, 3),
+            (12, 4),
+            (16, 5),
+            (40, 6),
+            (402, 7),
+        ] {
+            for sparse in [false, true] {
+                let (mut fast, _) = random_band(n, 5, 5, seed);
+                if sparse {
+                    for v in fast.a.iter_mut() {
+                        if rng.random_range(0..3) == 0 {
+                            *v = 0.0;
+                        }
+                    }
+                }
+                assert!(fast.chain_windows);
+                let mut general = fast.clone();
+                general.chain_windows = false;
+                let (rf, rg) = (fast.factor(), general.factor());
+                assert_eq!(rf, rg, "n={n}");
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fast.a), bits(&general.a), "n={n} sparse={sparse}");
+                assert_eq!(bits(&fast.multipliers), bits(&general.multipliers));
+                assert_eq!(fast.pivots, general.pivots);
+                if rf.is_err() {
+                    continue;
+                }
+                let b: Vec<f64> = (0..n)
+                    .map(|i| {
+                        if i % 7 == 3 {
+                            0.0
+                        } else {
+                            rng.random_range(-1.0..1.0)
+                        }
+                    })
+                    .collect();
+                let (mut xf, mut xg) = (b.clone(), b);
+                fast.solve(&mut xf);
+                general.solve(&mut xg);
+                assert_eq!(bits(&xf), bits(&xg), "n={n} sparse={sparse}");
+            }
+        }
+        // An empty column inside the band's whole part: both report it.
+        let (mut fast, _) = random_band(40, 5, 5, 8);
+        for i in 0..40 {
+            if fast.in_band(i, 17) {
+                let k = fast.index(i, 17);
+                fast.a[k] = 0.0;
+            }
+        }
+        let mut general = fast.clone();
+        general.chain_windows = false;
+        assert_eq!(fast.factor(), general.factor());
     }
 
     #[test]
