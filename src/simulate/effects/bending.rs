@@ -219,6 +219,47 @@ mod tests {
         }
     }
 
+    /// The forces equal the joint-by-joint definition (libm's `atan2` for each turning
+    /// angle, `angle_gradient` for each bond, the gather sum of `add_forces`' doc) bit for
+    /// bit, on chains of 3 to 31 beads (vector tails of every length) with coincident beads,
+    /// straight runs and signed zeros in the forces they add to.
+    #[test]
+    fn forces_are_the_joint_by_joint_sums() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        for n in [3, 4, 5, 6, 7, 8, 9, 31] {
+            let mut x: Vec<Vec2> = (0..n)
+                .map(|i| Vec2::new(0.5 * i as f64, rng.random_range(-0.2..0.2)))
+                .collect();
+            if n > 6 {
+                x[4] = x[3];
+                x[6].y = x[5].y;
+            }
+            let start: Vec<Vec2> = (0..n).map(|i| Vec2::new(-0.0, 0.1 * i as f64)).collect();
+            let mut got = start.clone();
+            Bending::new(7.0, 0.5).add_forces(&x, &mut got);
+            let g: Vec<Vec2> = x.windows(2).map(|w| angle_gradient(w[1] - w[0])).collect();
+            let mut psi = vec![0.0; n];
+            for j in 1..n - 1 {
+                psi[j] = turning_angle(x[j] - x[j - 1], x[j + 1] - x[j]);
+            }
+            let k = 7.0;
+            let mut want = start;
+            want[0] += g[0] * (k * (psi[0] - psi[1]));
+            for i in 1..n - 1 {
+                want[i] += (g[i - 1] * (psi[i] - psi[i - 1]) + g[i] * (psi[i] - psi[i + 1])) * k;
+            }
+            want[n - 1] += g[n - 2] * (k * (psi[n - 1] - psi[n - 2]));
+            for (i, (a, b)) in got.iter().zip(&want).enumerate() {
+                assert_eq!(
+                    [a.x.to_bits(), a.y.to_bits()],
+                    [b.x.to_bits(), b.y.to_bits()],
+                    "n={n} bead {i}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn force_is_minus_gradient_and_zero_when_straight() {
         let mut bending = Bending::new(7.0, 0.5);
