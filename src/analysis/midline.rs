@@ -309,14 +309,22 @@ fn unit(v: [f64; 2]) -> [f64; 2] {
 
 /// Offset of the ridge along `normal` from `p` (centroid of the profile above half its peak)
 /// and the profile's full width at half maximum, in px.
-fn ridge_offset(dk: &Darkness, p: [f64; 2], normal: [f64; 2], reach: f64) -> Option<(f64, f64)> {
+/// `prof` is scratch for the profile, reused from call to call (an allocation per point and
+/// refinement was a twentieth of the extraction).
+fn ridge_offset(
+    dk: &Darkness,
+    p: [f64; 2],
+    normal: [f64; 2],
+    reach: f64,
+    prof: &mut Vec<(f64, f64)>,
+) -> Option<(f64, f64)> {
     let steps = (reach / 0.25).round() as isize;
-    let prof: Vec<(f64, f64)> = (-steps..=steps)
-        .map(|k| {
-            let o = k as f64 * 0.25;
-            (o, dk.at(p[0] + o * normal[0], p[1] + o * normal[1]))
-        })
-        .collect();
+    prof.clear();
+    prof.extend((-steps..=steps).map(|k| {
+        let o = k as f64 * 0.25;
+        (o, dk.at(p[0] + o * normal[0], p[1] + o * normal[1]))
+    }));
+    let prof = &prof[..];
     let peak = prof.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max);
     if peak.is_nan() || peak <= 0.0 {
         return None;
@@ -451,6 +459,7 @@ pub fn extract_midline(
         }
     }
     let mut widths = Vec::new();
+    let mut profile = Vec::new();
     let reach = 8.0;
     for _ in 0..opts.refinements {
         let copy = pts.clone();
@@ -459,7 +468,7 @@ pub fn extract_midline(
             let (lo, hi) = (k.saturating_sub(1), (k + 1).min(pts.len() - 1));
             let t = unit([copy[hi][0] - copy[lo][0], copy[hi][1] - copy[lo][1]]);
             let n = [-t[1], t[0]];
-            if let Some((o, fwhm)) = ridge_offset(&dk, copy[k], n, reach) {
+            if let Some((o, fwhm)) = ridge_offset(&dk, copy[k], n, reach, &mut profile) {
                 pts[k] = [copy[k][0] + o * n[0], copy[k][1] + o * n[1]];
                 if k > 1 && k + 2 < pts.len() {
                     widths.push(fwhm);
@@ -552,20 +561,105 @@ pub fn rms_distance_px(
         cum.push(cum.last().copied().unwrap_or(0.0) + (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]));
     }
     let total = *cum.last()?;
+    let mut truth = SegmentBlocks::new(truth_um);
     let mut sum = 0.0;
     let mut n = 0;
     for (p, s) in extracted_um.iter().zip(&cum) {
         if *s < skip_um || total - s < skip_um {
             continue;
         }
-        let d2 = truth_um
-            .windows(2)
-            .map(|seg| crate::figures::raster::segment_distance2(*p, seg[0], seg[1]))
-            .fold(f64::INFINITY, f64::min);
-        sum += d2;
+        sum += truth.distance2(*p);
         n += 1;
     }
     (n > 0).then(|| ((sum / n as f64).sqrt() / pixel_um, n))
+}
+
+/// A polyline's segments in blocks of [`SegmentBlocks::SEGMENTS`], each with the bounding box
+/// of its vertices, for the squared distance from a point to the polyline: the minimum over
+/// the segments of `segment_distance2`, that very value, without visiting the blocks whose box
+/// lies farther than the best distance so far (scoring every frame's midline against the truth
+/// visited all 200 segments for each of its points).
+struct SegmentBlocks<'a> {
+    vertices: &'a [[f64; 2]],
+    /// [min x, min y, max x, max y] per block.
+    boxes: Vec<[f64; 4]>,
+    /// The block that held the last point's nearest segment: visited first, as the next point
+    /// is usually near the same one.
+    last: usize,
+}
+
+impl<'a> SegmentBlocks<'a> {
+    const SEGMENTS: usize = 8;
+
+    fn new(vertices: &'a [[f64; 2]]) -> Self {
+        let segments = vertices.len().saturating_sub(1);
+        let boxes = (0..segments.div_ceil(Self::SEGMENTS))
+            .map(|b| {
+                let end = ((b + 1) * Self::SEGMENTS).min(segments);
+                vertices[b * Self::SEGMENTS..=end].iter().fold(
+                    [
+                        f64::INFINITY,
+                        f64::INFINITY,
+                        f64::NEG_INFINITY,
+                        f64::NEG_INFINITY,
+                    ],
+                    |m, v| {
+                        [
+                            m[0].min(v[0]),
+                            m[1].min(v[1]),
+                            m[2].max(v[0]),
+                            m[3].max(v[1]),
+                        ]
+                    },
+                )
+            })
+            .collect();
+        Self {
+            vertices,
+            boxes,
+            last: 0,
+        }
+    }
+
+    /// `min over segments of segment_distance2(p, ·)` (∞ for fewer than two vertices).
+    ///
+    /// Every point of a block's segments lies in its box, so the box's distance bounds theirs
+    /// from below; a block is skipped only when that bound exceeds the best distance by a
+    /// margin (10⁻⁹ of the coordinates' scale) far above the rounding of either computation,
+    /// so a skipped segment's computed distance could not have been smaller: the minimum is
+    /// bit for bit the one over all segments (`pruned_distances_are_the_full_minimum`).
+    fn distance2(&mut self, p: [f64; 2]) -> f64 {
+        let mut best = f64::INFINITY;
+        let mut best_block = self.last;
+        let blocks = self.boxes.len();
+        for k in 0..blocks {
+            let b = if k == 0 {
+                self.last.min(blocks - 1)
+            } else if k <= self.last {
+                k - 1
+            } else {
+                k
+            };
+            let [x0, y0, x1, y1] = self.boxes[b];
+            let dx = (x0 - p[0]).max(p[0] - x1).max(0.0);
+            let dy = (y0 - p[1]).max(p[1] - y1).max(0.0);
+            let margin = 1e-9 * (1.0 + p[0].abs() + p[1].abs() + (x1 - x0) + (y1 - y0));
+            let reach = best.sqrt() + margin;
+            if dx * dx + dy * dy > reach * reach {
+                continue;
+            }
+            let end = ((b + 1) * Self::SEGMENTS).min(self.vertices.len() - 1);
+            for seg in self.vertices[b * Self::SEGMENTS..=end].windows(2) {
+                let d2 = crate::figures::raster::segment_distance2(p, seg[0], seg[1]);
+                if d2 < best {
+                    best = d2;
+                    best_block = b;
+                }
+            }
+        }
+        self.last = best_block;
+        best
+    }
 }
 
 #[cfg(test)]
@@ -574,6 +668,52 @@ mod tests {
     use crate::figures::raster::{Band, Camera, RasterFrame, catmull_rom, render_frame};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    /// The pruned search gives the very minimum over all segments, bit for bit: random
+    /// polylines (a smooth filament-like one, zig-zags, repeated vertices, one segment) and
+    /// points near, on and far from them, in an order that jumps about.
+    #[test]
+    fn pruned_distances_are_the_full_minimum() {
+        use rand::RngExt;
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        for case in 0..40 {
+            let n = [2, 3, 9, 17, 201][case % 5];
+            let mut poly: Vec<[f64; 2]> = (0..n)
+                .map(|i| {
+                    let t = i as f64 * 0.75;
+                    [
+                        100.0 + t + rng.random_range(-0.5..0.5),
+                        40.0 + 8.0 * (0.05 * t).sin(),
+                    ]
+                })
+                .collect();
+            if case % 3 == 1 {
+                for v in poly.iter_mut().skip(1).step_by(2) {
+                    v[1] += 5.0;
+                }
+            }
+            if n > 4 {
+                poly[3] = poly[2];
+            }
+            let mut blocks = SegmentBlocks::new(&poly);
+            for _ in 0..500 {
+                let p = if rng.random_range(0..5) == 0 {
+                    poly[rng.random_range(0..n)]
+                } else {
+                    [rng.random_range(90.0..260.0), rng.random_range(20.0..60.0)]
+                };
+                let want = poly
+                    .windows(2)
+                    .map(|s| crate::figures::raster::segment_distance2(p, s[0], s[1]))
+                    .fold(f64::INFINITY, f64::min);
+                assert_eq!(blocks.distance2(p).to_bits(), want.to_bits(), "{p:?}");
+            }
+        }
+        assert_eq!(
+            SegmentBlocks::new(&[[1.0, 2.0]]).distance2([0.0, 0.0]),
+            f64::INFINITY
+        );
+    }
 
     fn camera() -> Camera {
         Camera {
